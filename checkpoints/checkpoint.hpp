@@ -1,0 +1,74 @@
+#pragma once
+// The on-disk checkpoint contract (docs/CHECKPOINT.md): a self-describing HDF5 file made of
+// named groups, each holding 1-D columns (datasets) and scalar attributes. This layer knows
+// the format (names, version, digest, atomic writes) but nothing of the engine's types:
+// sim/ maps its state into columns, the analyzer reads columns by name.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace gs::ckpt {
+
+inline constexpr const char* kFormatName = "granular-solids-checkpoint";
+inline constexpr std::int64_t kFormatVersion = 1;
+
+using Column = std::variant<std::vector<double>, std::vector<std::int64_t>>;
+using Attribute = std::variant<double, std::int64_t, std::string>;
+
+// One HDF5 group: equal-length columns are the norm (a table) but not required.
+struct Group {
+  std::map<std::string, Column> columns;
+  std::map<std::string, Attribute> attributes;
+
+  // Typed access that throws CheckpointError naming the group and dataset when missing or
+  // of the wrong type. `where` is the group path used in messages (e.g. "/state/grains").
+  const std::vector<double>& doubles(const std::string& name, const std::string& where) const;
+  const std::vector<std::int64_t>& integers(const std::string& name, const std::string& where) const;
+  double real(const std::string& name, const std::string& where) const;
+  std::int64_t integer(const std::string& name, const std::string& where) const;
+  const std::string& text(const std::string& name, const std::string& where) const;
+};
+
+// A whole file. Group keys are slash paths without the leading slash ("state/grains").
+// Root attributes hold the metadata: format, format_version, state_digest (written by
+// write_atomic, checked by read) and whatever the producer adds (cycle, step, time,
+// producer, config).
+struct Checkpoint {
+  std::map<std::string, Attribute> root;
+  std::map<std::string, Group> groups;
+
+  const Group& group(const std::string& path) const;  // throws naming the file's group
+};
+
+// Every failure names the file and, where known, the dataset or attribute.
+class CheckpointError : public std::runtime_error {
+ public:
+  CheckpointError(std::string file, std::string object, const std::string& what);
+  const std::string& file() const { return file_; }
+  const std::string& object() const { return object_; }
+
+ private:
+  std::string file_;
+  std::string object_;
+};
+
+// XXH3-128 over a canonical byte stream of every root attribute except state_digest and every
+// group, attribute and column in name order (type tag, length and little-endian bytes), as
+// 32 lower-case hex digits. Independent of HDF5 layout, so equal content means equal digest.
+std::string digest(const Checkpoint& c);
+
+// Write atomically: PATH.tmp is written, flushed and fsynced, then renamed over PATH and the
+// directory fsynced. Sets root attributes format, format_version and state_digest. HDF5 object
+// timestamps are off, so equal content gives byte-identical files. Throws CheckpointError and
+// leaves any existing PATH untouched on failure.
+void write_atomic(Checkpoint c, const std::filesystem::path& path);
+
+// Read and verify: format name, a known format version (<= kFormatVersion), and the digest.
+// Throws CheckpointError naming the file and the offending dataset/attribute.
+Checkpoint read(const std::filesystem::path& path);
+
+}  // namespace gs::ckpt

@@ -1,0 +1,102 @@
+#pragma once
+// Run configuration: one table of parameters (sim/config.cpp, kParameters) drives parsing,
+// validation, the defaults written to RUN/run.toml, `granular-sim check --defaults` and
+// docs/CONFIG.md, so that they cannot drift apart. SI units throughout.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace gs {
+
+enum class DampingMode { Restitution, Coefficient };
+
+struct Config {
+  struct Packing {
+    std::int64_t grains = 1000;       // N
+    double polydispersity = 0.5;      // delta: radii uniform in [Rav(1-delta), Rav(1+delta)]
+    double mean_radius = 0.02;        // Rav [m]
+    double width = 50.0;              // W in units of Rav (periodic in x)
+    double height = 150.0;            // initial wall gap H in units of Rav
+    double density = 2650.0;          // rho_g [kg/m^3] (Table I); disks of unit thickness
+    std::uint64_t seed = 1;           // random placement
+    std::string file;                 // "" = random placement; else a CSV (x,y,r) or a checkpoint
+  } packing;
+  struct Contact {
+    std::string law = "linear";       // "linear" spring-dashpot (Table I)
+    double normal_stiffness = 191.30e9;      // k_n [N/m per m of thickness] (Table I)
+    double tangential_stiffness = 183.32e9;  // k_s [N/m per m of thickness] (Table I)
+    double friction = 0.3;            // micro friction mu during cycling (Table I: 0.1, 0.3, 0.5)
+    double poisson_ratio = 0.08;      // nu (Table I; unused by the linear law)
+  } contact;
+  struct Damping {
+    DampingMode mode = DampingMode::Restitution;
+    double restitution = 0.7;         // normal restitution of every pair (mode restitution)
+    double normal_coefficient = 2e-7;     // gamma_n [kg/(m s)] (mode coefficient; Table I value)
+    double tangential_coefficient = 2e-7; // gamma_s [kg/(m s)] (mode coefficient; Table I value)
+    double tangential_fraction = 0.5; // gamma_s / gamma_n in mode restitution
+    double background = 0.0;          // drag rate relative to the affine velocity field [1/s]
+  } damping;
+  struct Time {
+    double step_fraction = 0.02;      // dt / t_c of the two smallest grains
+    double step = 0.0;                // explicit dt [s]; 0 = derived from step_fraction
+  } time;
+  struct Neighbors {
+    double skin = 0.2;                // Verlet skin in units of Rav
+  } neighbors;
+  struct Compaction {
+    double wall_speed = 5.0;          // each wall's speed towards the centre [m/s]
+    double target_porosity = 0.15;    // walls stop when porosity < this (Sec. II)
+    double friction = 0.0;            // mu during compaction (Sec. II: 0)
+    double relax_energy_fraction = 1e-4;  // relaxation ends when KE < this x KE at wall stop
+    double relax_max_time = 0.02;     // relaxation ends at the latest after this time [s]
+  } compaction;
+  struct Loading {
+    double max_strain = 0.1;          // eps_yy^max (Sec. II)
+    double inertial_number = 1e-3;    // target I = rate * 2Rav * sqrt(rho / P_ref)
+    double reference_pressure = 1e9;  // P_ref [Pa] at which the target I is met
+    std::int64_t samples_per_branch = 100;
+    std::int64_t max_cycles = 20;
+    std::int64_t min_cycles = 3;
+    double loop_tolerance = 0.01;     // limit cycle when successive loops differ by less
+  } loading;
+  struct Safety {
+    double max_overlap = 0.5;         // run fails if an overlap exceeds this x smaller radius
+    std::int64_t check_interval = 1000;  // steps between NaN / overlap / escape checks
+  } safety;
+};
+
+// A bad input: names the file, the key and what was expected. Exit code 2.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// One row of the parameter table.
+struct ParameterInfo {
+  std::string key;          // "packing.grains"
+  std::string type;         // "integer", "real", "string", "boolean"
+  std::string unit;         // "m", "Pa", "1", ...
+  std::string default_text; // as written in run.toml
+  std::string range;        // human-readable, e.g. "[0, 1)"
+  std::string meaning;
+};
+
+const std::vector<ParameterInfo>& parameter_table();
+
+// Parse TOML text (file name used in messages). Unknown keys (with a did-you-mean), wrong
+// types and out-of-range values throw ConfigError naming file and key. Missing keys take the
+// defaults. Cross-key checks (grains fit in the box, dt below the stability limit) included.
+Config parse_config(const std::string& toml_text, const std::string& file_name);
+Config load_config(const std::string& path);  // reads the file; missing file -> ConfigError
+
+// The fully resolved configuration as TOML (every key, defaults filled in), parseable back to
+// an identical Config. Written to RUN/run.toml and into every checkpoint.
+std::string to_toml(const Config& c);
+// The same as JSON (via cereal), for the journal and `check --json`.
+std::string to_json(const Config& c);
+// The parameter table as Markdown (docs/CONFIG.md) and as a plain text table (check --defaults).
+std::string parameter_table_markdown();
+std::string parameter_table_text();
+
+}  // namespace gs

@@ -1,0 +1,26 @@
+# One GoogleTest executable per source file; each test case becomes its own ctest entry.
+# Tests link only the library they exercise, so the checkpoint contract and the
+# configuration are testable without the engine.
+include(GoogleTest)
+
+function(gs_test name)
+  add_executable(${name} ${name}.cpp ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    GS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GS_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endfunction()
+
+file(GLOB gs_test_sources RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS test_*.cpp)
+foreach(src IN LISTS gs_test_sources)
+  get_filename_component(name ${src} NAME_WE)
+  gs_test(${name})
+  if(name MATCHES "^test_(checkpoint|journal|xdmf|digest)")
+    target_link_libraries(${name} PRIVATE gs_checkpoints)
+  elseif(name MATCHES "^test_config")
+    target_link_libraries(${name} PRIVATE gs_config)
+  else()
+    target_link_libraries(${name} PRIVATE gs_engine)
+  endif()
+endforeach()
