@@ -2,3 +2,15 @@
 add_library(gs_config STATIC config.cpp)
 target_include_directories(gs_config PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(gs_config PUBLIC tomlplusplus::tomlplusplus cereal::cereal)
+
+# The engine: state, contact law, neighbours, forces, integrator, measures, protocol, and the
+# mapping to the checkpoint contract. Used by every binary.
+add_library(gs_engine STATIC
+  system.cpp neighbors.cpp forces.cpp model.cpp measure.cpp generate.cpp protocol.cpp snapshot.cpp runner.cpp)
+target_link_libraries(gs_engine PUBLIC gs_config gs_checkpoints Eigen3::Eigen PkgConfig::XXHASH)
+if(GS_WITH_OPENMP)
+  target_link_libraries(gs_engine PUBLIC OpenMP::OpenMP_CXX)
+endif()
+
+add_executable(granular-sim main.cpp)
+target_link_libraries(granular-sim PRIVATE gs_engine CLI11::CLI11)

@@ -1,0 +1,147 @@
+// Contact forces. Two phases so that threads never write the same memory and every sum runs
+// in one fixed order: (1) each pair computes its own force (pure, parallel over pairs);
+// (2) each grain gathers its pairs in list order, then its wall contact, then the background
+// drag (parallel over grains). Any thread count gives the same bits.
+#include <cmath>
+
+#include "sim/contact_law.hpp"
+#include "sim/system.hpp"
+
+namespace gs {
+
+namespace {
+
+inline double minimum_image(double dx, double width) {
+  if (dx > 0.5 * width) return dx - width;
+  if (dx < -0.5 * width) return dx + width;
+  return dx;
+}
+
+// Phase 1: the force of pair p on its grain i, from the law in contact_law.hpp.
+inline void pair_force(System& s, std::size_t p, const LinearLaw& law) {
+  const Grains& g = s.grains;
+  PairList& pl = s.pairs;
+  const std::int32_t a = pl.i[p], b = pl.j[p];
+  const double dx = minimum_image(g.x[a] - g.x[b], s.walls.width);
+  const double dy = g.y[a] - g.y[b];
+  const double d2 = dx * dx + dy * dy;
+  const double rsum = g.radius[a] + g.radius[b];
+  if (d2 >= rsum * rsum) {  // apart: no force, history erased
+    pl.spring[p] = 0.0;
+    pl.fn[p] = pl.ft[p] = pl.fx[p] = pl.fy[p] = 0.0;
+    pl.overlap[p] = rsum - std::sqrt(d2);
+    return;
+  }
+  const double d = std::sqrt(d2);
+  const double nx = dx / d, ny = dy / d;  // from j to i
+  const double tx = -ny, ty = nx;
+  // Relative velocity of the contact points: v_i - v_j - (r_i w_i + r_j w_j) t.
+  const double spin = g.radius[a] * g.omega[a] + g.radius[b] * g.omega[b];
+  const double rvx = g.vx[a] - g.vx[b] - spin * tx;
+  const double rvy = g.vy[a] - g.vy[b] - spin * ty;
+  const ContactKinematics k{rsum - d, rvx * nx + rvy * ny, rvx * tx + rvy * ty};
+  const ContactForce f =
+      linear_spring_dashpot(k, law, {pl.gamma_n[p], pl.gamma_t[p]}, s.model.dt, pl.spring[p]);
+  pl.fn[p] = f.fn;
+  pl.ft[p] = f.ft;
+  pl.nx[p] = nx;
+  pl.ny[p] = ny;
+  pl.overlap[p] = k.overlap;
+  pl.fx[p] = f.fn * nx + f.ft * tx;
+  pl.fy[p] = f.fn * ny + f.ft * ty;
+}
+
+// A grain against a flat wall moving with velocity (0, vw). n = (0, side): +1 for the bottom
+// wall (pushing up), -1 for the top. Same law, with the wall as an infinite mass.
+struct WallResult {
+  double fn, ft, overlap, fx, fy, torque;
+};
+
+inline WallResult wall_force(const System& s, std::size_t k, double gap, double vw, double side,
+                             double& spring, const LinearLaw& law) {
+  const Grains& g = s.grains;
+  const double r = g.radius[k];
+  const double overlap = r - gap;
+  if (overlap <= 0.0) {
+    spring = 0.0;
+    return {0, 0, overlap, 0, 0, 0};
+  }
+  const Model& md = s.model;
+  const double ny = side, tx = -ny;  // n = (0, ny), t = (-ny, 0)
+  const double rvx = g.vx[k] - r * g.omega[k] * tx;
+  const double rvy = g.vy[k] - vw;
+  const double crit = 2.0 * md.zeta * std::sqrt(md.kn * g.mass[k]);  // m_eff = m (wall: infinite)
+  const PairDashpots d{md.gamma_n0 + crit, md.gamma_t0 + md.tfrac * crit};
+  const ContactForce f = linear_spring_dashpot({overlap, rvy * ny, rvx * tx}, law, d, md.dt, spring);
+  return {f.fn, f.ft, overlap, f.ft * tx, f.fn * ny, -r * f.ft};
+}
+
+}  // namespace
+
+void compute_forces(System& s) {
+  Grains& g = s.grains;
+  PairList& pl = s.pairs;
+  WallContacts& wc = s.wall;
+  const Model& md = s.model;
+  const LinearLaw law{md.kn, md.kt, s.mu};
+  const std::size_t m = pl.size(), n = g.size();
+  for (auto* v : {&wc.fn_bottom, &wc.ft_bottom, &wc.overlap_bottom, &wc.fn_top, &wc.ft_top,
+                  &wc.overlap_top})
+    if (v->size() != n) v->assign(n, 0.0);
+
+#if defined(_OPENMP)
+#pragma omp parallel
+#endif
+  {
+#if defined(_OPENMP)
+#pragma omp for schedule(static)
+#endif
+    for (std::size_t p = 0; p < m; ++p) pair_force(s, p, law);
+
+    const double yb = s.walls.y_bottom, yt = s.walls.y_top;
+    const double vb = s.walls.v_bottom, vt = s.walls.v_top;
+    const double H = s.walls.gap();
+#if defined(_OPENMP)
+#pragma omp for schedule(static)
+#endif
+    for (std::size_t k = 0; k < n; ++k) {
+      double fx = 0.0, fy = 0.0, tq = 0.0;
+      const double r = g.radius[k];
+      for (std::int32_t q = pl.start[k]; q < pl.start[k + 1]; ++q) {
+        const std::int32_t e = pl.entry[q];
+        const std::size_t p = static_cast<std::size_t>(e >> 1);
+        if (e & 1) {  // this grain is j: opposite force
+          fx -= pl.fx[p];
+          fy -= pl.fy[p];
+        } else {
+          fx += pl.fx[p];
+          fy += pl.fy[p];
+        }
+        tq -= r * pl.ft[p];  // torque -r ft on both grains of the pair
+      }
+      const WallResult bot = wall_force(s, k, g.y[k] - yb, vb, +1.0, g.wall_spring_bottom[k], law);
+      const WallResult top = wall_force(s, k, yt - g.y[k], vt, -1.0, g.wall_spring_top[k], law);
+      wc.fn_bottom[k] = bot.fn;
+      wc.ft_bottom[k] = bot.ft;
+      wc.overlap_bottom[k] = bot.overlap;
+      wc.fn_top[k] = top.fn;
+      wc.ft_top[k] = top.ft;
+      wc.overlap_top[k] = top.overlap;
+      fx += bot.fx + top.fx;
+      fy += bot.fy + top.fy;
+      tq += bot.torque + top.torque;
+      if (md.background > 0.0) {
+        // Drag towards the affine field of the walls' motion: v_aff = (0, vb + (y-yb)/H (vt-vb)).
+        const double vaff = vb + (g.y[k] - yb) / H * (vt - vb);
+        fx -= md.background * g.mass[k] * g.vx[k];
+        fy -= md.background * g.mass[k] * (g.vy[k] - vaff);
+        tq -= md.background * g.inertia[k] * g.omega[k];
+      }
+      g.fx[k] = fx;
+      g.fy[k] = fy;
+      g.torque[k] = tq;
+    }
+  }
+}
+
+}  // namespace gs

@@ -1,0 +1,46 @@
+#pragma once
+// Initial packings: random non-overlapping placement (Sec. II) or a user-supplied packing.
+#include <cstdint>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "sim/config.hpp"
+#include "sim/state.hpp"
+
+namespace gs {
+
+// The run's one random generator. std::mt19937_64's raw output is specified by the standard,
+// unlike std::uniform_real_distribution, so uniform() is converted here: same bits everywhere.
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : engine_(seed) {}
+  double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }  // [0, 1)
+  std::string state() const;
+  void set_state(const std::string& text);  // throws std::invalid_argument
+
+ private:
+  std::mt19937_64 engine_;
+};
+
+// A packing that cannot be made from the given input (exit code 2).
+class PackingError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Packing {
+  Grains grains;  // id, x, y, radius set; dynamics zero
+  Walls walls;
+};
+
+// N radii uniform in [Rav(1-delta), Rav(1+delta)], placed one by one (largest first) at
+// uniformly random positions that overlap neither placed grains nor walls. Box: W = width Rav
+// periodic in x, walls at y = 0 and y = height Rav.
+Packing random_packing(const Config& c, Rng& rng);
+
+// A CSV of x, y, r [m] (header line optional, '#' comments) in the configured box; every grain
+// must lie inside it and not overlap a wall. Errors name the file and the line.
+Packing read_csv_packing(const std::string& path, const Config& c);
+
+}  // namespace gs

@@ -1,0 +1,220 @@
+// Neighbour search: a cell list over the periodic-in-x box between the walls gives the Verlet
+// list of candidate pairs; history moves from the old list to the new one by a sorted merge.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include "sim/system.hpp"
+
+namespace gs {
+
+namespace {
+
+// Periodic minimum image of a separation along x.
+inline double minimum_image(double dx, double width) {
+  if (dx > 0.5 * width) return dx - width;
+  if (dx < -0.5 * width) return dx + width;
+  return dx;
+}
+
+struct CellGrid {
+  int nx = 1, ny = 1;
+  double cw = 0, ch = 0, y0 = 0;
+  std::vector<std::int32_t> start;   // nx*ny + 1
+  std::vector<std::int32_t> grains;  // grain rows, by cell, ascending within a cell
+
+  int cell_x(double x) const { return std::clamp(static_cast<int>(x / cw), 0, nx - 1); }
+  int cell_y(double y) const { return std::clamp(static_cast<int>((y - y0) / ch), 0, ny - 1); }
+};
+
+CellGrid make_grid(const System& s, double cutoff) {
+  CellGrid g;
+  const auto& gr = s.grains;
+  const double W = s.walls.width;
+  const double H = std::max(s.walls.gap(), cutoff);
+  g.nx = std::max(1, static_cast<int>(W / cutoff));
+  g.ny = std::max(1, static_cast<int>(H / cutoff));
+  g.cw = W / g.nx;
+  g.ch = H / g.ny;
+  g.y0 = s.walls.y_bottom;
+  const std::size_t n = gr.size();
+  std::vector<std::int32_t> cell(n);
+  g.start.assign(static_cast<std::size_t>(g.nx) * g.ny + 1, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    cell[k] = g.cell_x(gr.x[k]) + g.nx * g.cell_y(gr.y[k]);
+    ++g.start[cell[k] + 1];
+  }
+  std::partial_sum(g.start.begin(), g.start.end(), g.start.begin());
+  g.grains.resize(n);
+  std::vector<std::int32_t> fill(g.start.begin(), g.start.end() - 1);
+  for (std::size_t k = 0; k < n; ++k) g.grains[fill[cell[k]]++] = static_cast<std::int32_t>(k);
+  return g;
+}
+
+// The distinct periodic x-offsets of the 3-cell stencil (fewer than 3 when nx < 3).
+std::vector<int> stencil_x(int cx, int nx) {
+  std::vector<int> c;
+  for (int d = -1; d <= 1; ++d) {
+    const int v = ((cx + d) % nx + nx) % nx;
+    if (std::find(c.begin(), c.end(), v) == c.end()) c.push_back(v);
+  }
+  return c;
+}
+
+}  // namespace
+
+void build_neighbors(System& s) {
+  const auto& gr = s.grains;
+  const std::size_t n = gr.size();
+  const double r_max = n ? *std::max_element(gr.radius.begin(), gr.radius.end()) : 0.0;
+  const double skin = s.model.skin;
+  const CellGrid g = make_grid(s, 2.0 * r_max + skin);
+  const double W = s.walls.width;
+
+  PairList next;
+  std::vector<std::int32_t> partners;
+  for (std::size_t a = 0; a < n; ++a) {
+    partners.clear();
+    const int cy = g.cell_y(gr.y[a]);
+    for (int cx : stencil_x(g.cell_x(gr.x[a]), g.nx)) {
+      for (int yy = std::max(0, cy - 1); yy <= std::min(g.ny - 1, cy + 1); ++yy) {
+        const int c = cx + g.nx * yy;
+        for (std::int32_t q = g.start[c]; q < g.start[c + 1]; ++q) {
+          const std::int32_t b = g.grains[q];
+          if (b <= static_cast<std::int32_t>(a)) continue;
+          const double dx = minimum_image(gr.x[a] - gr.x[b], W);
+          const double dy = gr.y[a] - gr.y[b];
+          const double cut = gr.radius[a] + gr.radius[b] + skin;
+          if (dx * dx + dy * dy < cut * cut) partners.push_back(b);
+        }
+      }
+    }
+    std::sort(partners.begin(), partners.end());
+    for (std::int32_t b : partners) {
+      next.i.push_back(static_cast<std::int32_t>(a));
+      next.j.push_back(b);
+    }
+  }
+
+  // History: both lists are sorted by (i, j), so one merge carries every spring and current
+  // contact force over. Every pair in contact is in both lists (no grain moved more than
+  // skin/2), so nothing in force is lost; pairs apart start from zero, as on a restore.
+  const std::size_t m = next.size();
+  for (auto* v : {&next.spring, &next.fn, &next.ft, &next.nx, &next.ny, &next.overlap, &next.fx, &next.fy})
+    v->assign(m, 0.0);
+  const PairList& old = s.pairs;
+  for (std::size_t p = 0, q = 0; p < m && q < old.size();) {
+    if (old.i[q] < next.i[p] || (old.i[q] == next.i[p] && old.j[q] < next.j[p])) {
+      ++q;
+    } else if (old.i[q] == next.i[p] && old.j[q] == next.j[p]) {
+      if (old.overlap[q] > 0.0) {
+        next.spring[p] = old.spring[q];
+        next.fn[p] = old.fn[q];
+        next.ft[p] = old.ft[q];
+        next.nx[p] = old.nx[q];
+        next.ny[p] = old.ny[q];
+        next.overlap[p] = old.overlap[q];
+        next.fx[p] = old.fx[q];
+        next.fy[p] = old.fy[q];
+      }
+      ++p;
+      ++q;
+    } else {
+      ++p;
+    }
+  }
+
+  // Dashpots: gamma = gamma0 + 2 zeta sqrt(k_n m_eff), m_eff = m_i m_j / (m_i + m_j).
+  const Model& md = s.model;
+  next.gamma_n.resize(m);
+  next.gamma_t.resize(m);
+  for (std::size_t p = 0; p < m; ++p) {
+    const double mi = gr.mass[next.i[p]], mj = gr.mass[next.j[p]];
+    const double crit = 2.0 * md.zeta * std::sqrt(md.kn * mi * mj / (mi + mj));
+    next.gamma_n[p] = md.gamma_n0 + crit;
+    next.gamma_t[p] = md.gamma_t0 + md.tfrac * crit;
+  }
+
+  // Incidence (CSR) in pair order.
+  next.start.assign(n + 1, 0);
+  for (std::size_t p = 0; p < m; ++p) {
+    ++next.start[next.i[p] + 1];
+    ++next.start[next.j[p] + 1];
+  }
+  std::partial_sum(next.start.begin(), next.start.end(), next.start.begin());
+  next.entry.resize(2 * m);
+  std::vector<std::int32_t> fill(next.start.begin(), next.start.end() - 1);
+  for (std::size_t p = 0; p < m; ++p) {
+    next.entry[fill[next.i[p]]++] = static_cast<std::int32_t>(2 * p);
+    next.entry[fill[next.j[p]]++] = static_cast<std::int32_t>(2 * p + 1);
+  }
+
+  s.pairs = std::move(next);
+  s.x_ref = gr.x;
+  s.y_ref = gr.y;
+  ++s.rebuilds;
+}
+
+bool needs_rebuild(const System& s) {
+  const auto& gr = s.grains;
+  const double W = s.walls.width;
+  const double half = 0.5 * s.model.skin;
+  const double limit = half * half;
+  const std::size_t n = gr.size();
+  if (s.x_ref.size() != n) return true;
+  bool any = false;
+#if defined(_OPENMP)
+#pragma omp parallel for reduction(|| : any) schedule(static)
+#endif
+  for (std::size_t k = 0; k < n; ++k) {
+    const double dx = minimum_image(gr.x[k] - s.x_ref[k], W);
+    const double dy = gr.y[k] - s.y_ref[k];
+    any = any || (dx * dx + dy * dy > limit);
+  }
+  return any;
+}
+
+void set_history(System& s, const ContactHistory& h) {
+  PairList& pl = s.pairs;
+  for (auto* v : {&pl.spring, &pl.fn, &pl.ft, &pl.nx, &pl.ny, &pl.overlap, &pl.fx, &pl.fy})
+    std::fill(v->begin(), v->end(), 0.0);
+  std::size_t q = 0;
+  for (std::size_t p = 0; p < pl.size() && q < h.i.size(); ++p) {
+    if (h.i[q] != pl.i[p] || h.j[q] != pl.j[p]) continue;
+    pl.spring[p] = h.spring[q];
+    pl.fn[p] = h.fn[q];
+    pl.ft[p] = h.ft[q];
+    pl.nx[p] = h.nx[q];
+    pl.ny[p] = h.ny[q];
+    pl.overlap[p] = h.overlap[q];
+    // The same expressions as in compute_forces, so the bits agree.
+    pl.fx[p] = h.fn[q] * h.nx[q] + h.ft[q] * -h.ny[q];
+    pl.fy[p] = h.fn[q] * h.ny[q] + h.ft[q] * h.nx[q];
+    ++q;
+  }
+  if (q != h.i.size())
+    throw std::invalid_argument("contact " + std::to_string(q) + " (" + std::to_string(h.i[q]) + ", " +
+                                std::to_string(h.j[q]) + ") is farther apart than the neighbour cutoff");
+}
+
+ContactHistory contact_history(const System& s) {
+  ContactHistory h;
+  const PairList& pl = s.pairs;
+  for (std::size_t p = 0; p < pl.size(); ++p) {
+    if (pl.overlap[p] > 0.0) {
+      h.i.push_back(pl.i[p]);
+      h.j.push_back(pl.j[p]);
+      h.spring.push_back(pl.spring[p]);
+      h.fn.push_back(pl.fn[p]);
+      h.ft.push_back(pl.ft[p]);
+      h.overlap.push_back(pl.overlap[p]);
+      h.nx.push_back(pl.nx[p]);
+      h.ny.push_back(pl.ny[p]);
+    }
+  }
+  return h;
+}
+
+}  // namespace gs

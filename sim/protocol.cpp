@@ -1,0 +1,323 @@
+#include "sim/protocol.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include "sim/measure.hpp"
+
+namespace gs {
+
+const char* phase_name(Phase p) {
+  switch (p) {
+    case Phase::Compaction: return "compaction";
+    case Phase::Relaxation: return "relaxation";
+    case Phase::Loading: return "loading";
+    case Phase::Unloading: return "unloading";
+    case Phase::Finished: return "finished";
+  }
+  return "?";
+}
+
+Phase phase_from_name(const std::string& name) {
+  for (Phase p : {Phase::Compaction, Phase::Relaxation, Phase::Loading, Phase::Unloading, Phase::Finished})
+    if (name == phase_name(p)) return p;
+  throw std::invalid_argument("unknown protocol phase '" + name + "'");
+}
+
+double strain_rate_for(const Config& c) {
+  // I = rate d sqrt(rho / P) with d = 2 Rav (GDR MiDi 2004): the rate at which the target
+  // inertial number holds at the reference pressure. Higher pressure -> smaller I.
+  return c.loading.inertial_number * std::sqrt(c.loading.reference_pressure / c.packing.density) /
+         (2.0 * c.packing.mean_radius);
+}
+
+Protocol::Protocol(const Config& c, const System& s) : cfg_(c) {
+  st_.phase = Phase::Compaction;
+  st_.friction = c.contact.friction;
+  st_.compaction_y_bottom = s.walls.y_bottom;
+  st_.compaction_y_top = s.walls.y_top;
+  st_.compaction_speed = c.compaction.wall_speed;
+}
+
+void Protocol::sample(System& s) {
+  const Stress sig = contact_stress(s);
+  const WallLoad w = wall_load(s);
+  Sample m;
+  m.step = s.step;
+  m.time = s.time;
+  m.eps_yy = st_.height0 > 0 ? (st_.height0 - s.walls.gap()) / st_.height0 : 0.0;
+  m.sigma_xx = sig.xx;
+  m.sigma_yy = sig.yy;
+  m.sigma_xy = sig.xy;
+  m.wall_force_bottom = w.bottom;
+  m.wall_force_top = w.top;
+  m.porosity = porosity(s);
+  m.coordination = coordination(s);
+  m.kinetic_energy = kinetic_energy(s);
+  m.phase = st_.phase == Phase::Loading ? 1 : st_.phase == Phase::Unloading ? 2 : 0;
+  record_.samples.push_back(m);
+}
+
+void Protocol::check_health(const System& s) const {
+  const double ke = kinetic_energy(s);
+  if (!std::isfinite(ke)) throw NumericalFailure(s.step, "non-finite kinetic energy (NaN or overflow)");
+  const double ov = max_relative_overlap(s);
+  if (ov > cfg_.safety.max_overlap) {
+    std::ostringstream os;
+    os << "overlap of " << ov << " x the smaller radius exceeds safety.max_overlap = " << cfg_.safety.max_overlap
+       << " (time step too large or loading too fast?)";
+    throw NumericalFailure(s.step, os.str());
+  }
+  const Grains& g = s.grains;
+  for (std::size_t k = 0; k < g.size(); ++k)
+    if (!(g.y[k] > s.walls.y_bottom && g.y[k] < s.walls.y_top))
+      throw NumericalFailure(s.step, "grain " + std::to_string(g.id[k]) + " escaped through a wall");
+}
+
+BoundaryReport Protocol::advance(System& s, const std::function<void(const Progress&)>& progress) {
+  if (st_.phase == Phase::Compaction || st_.phase == Phase::Relaxation) return compact(s, progress);
+  if (st_.phase == Phase::Finished) throw std::logic_error("protocol already finished");
+  return branch(s, progress);
+}
+
+BoundaryReport Protocol::compact(System& s, const std::function<void(const Progress&)>& progress) {
+  const double dt = s.model.dt;
+  const std::int64_t check = cfg_.safety.check_interval;
+  // Porosity depends on the wall gap alone, so the length of compaction is known up front:
+  // the walls stop at the first step with gap < H* = A_grains / ((1 - psi) W).
+  const double solid = (1.0 - porosity(s)) * s.walls.width * s.walls.gap();
+  const double psi = cfg_.compaction.target_porosity;
+  const double target_gap = solid / ((1.0 - psi) * s.walls.width);
+  const double v = st_.compaction_speed;
+  const double planned = std::max(1.0, std::ceil((st_.compaction_y_top - st_.compaction_y_bottom - target_gap) / (2 * v * dt)));
+  const std::int64_t every = std::max<std::int64_t>(1, static_cast<std::int64_t>(planned) / 200);
+  const auto report = [&](double fraction) {
+    if (progress) progress({st_.phase, 0, s.step, 0.0, record_.samples.empty() ? 0.0 : record_.samples.back().sigma_yy, fraction});
+  };
+
+  if (st_.phase == Phase::Compaction) {
+    s.mu = cfg_.compaction.friction;
+    if (st_.phase_step == 0) sample(s);
+    while (porosity(s) >= psi) {
+      const double shift = v * dt * static_cast<double>(st_.phase_step + 1);
+      gs::advance(s, st_.compaction_y_bottom + shift, st_.compaction_y_top - shift);
+      ++st_.phase_step;
+      if (st_.phase_step % every == 0) {
+        sample(s);
+        report(static_cast<double>(st_.phase_step) / planned);
+      }
+      if (s.step % check == 0) check_health(s);
+    }
+    sample(s);
+    st_.phase = Phase::Relaxation;
+    st_.phase_step = 0;
+    st_.relax_kinetic0 = kinetic_energy(s);
+  }
+  ckpt::Event walls_stopped = make_event("compaction_walls_stopped");
+  walls_stopped.with("step", s.step).with("porosity", porosity(s)).with("kinetic_energy", st_.relax_kinetic0);
+
+  // Relaxation: walls at rest until the kinetic energy has dropped by the configured factor.
+  const double yb = s.walls.y_bottom, yt = s.walls.y_top;
+  const std::int64_t max_steps = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(cfg_.compaction.relax_max_time / dt)));
+  const std::int64_t relax_every = std::max<std::int64_t>(1, max_steps / 100);
+  const double ke_stop = cfg_.compaction.relax_energy_fraction * st_.relax_kinetic0;
+  while (st_.phase_step < max_steps) {
+    gs::advance(s, yb, yt);
+    ++st_.phase_step;
+    if (s.step % check == 0) check_health(s);
+    if (st_.phase_step % relax_every == 0) {
+      sample(s);
+      report(static_cast<double>(st_.phase_step) / static_cast<double>(max_steps));
+      if (record_.samples.back().kinetic_energy <= ke_stop) break;
+    }
+  }
+  check_health(s);
+  sample(s);
+
+  ckpt::Event done = make_event("compaction_done");
+  done.with("step", s.step)
+      .with("time", s.time)
+      .with("relaxation_steps", st_.phase_step)
+      .with("porosity", porosity(s))
+      .with("coordination", coordination(s))
+      .with("kinetic_energy", kinetic_energy(s))
+      .with("sigma_yy", record_.samples.back().sigma_yy)
+      .with("height0", s.walls.gap());
+
+  // Cycling starts here: strain is measured from this height (Sec. II).
+  st_.height0 = s.walls.gap();
+  st_.center = 0.5 * (s.walls.y_bottom + s.walls.y_top);
+  st_.strain_rate = strain_rate_for(cfg_);
+  // A whole number of steps per sample, so every sample sits exactly on the strain grid.
+  const std::int64_t S = cfg_.loading.samples_per_branch;
+  const double steps_needed = cfg_.loading.max_strain / (st_.strain_rate * dt);
+  st_.branch_steps = S * std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(steps_needed / static_cast<double>(S))));
+  st_.phase = Phase::Loading;
+  st_.phase_step = 0;
+  st_.cycle = 0;
+  done.with("strain_rate", st_.strain_rate)
+      .with("wall_speed", wall_speed())
+      .with("branch_steps", st_.branch_steps)
+      .with("dt", dt);
+  return {Boundary::CompactionDone, {walls_stopped, done}, false};
+}
+
+BoundaryReport Protocol::branch(System& s, const std::function<void(const Progress&)>& progress) {
+  const bool loading = st_.phase == Phase::Loading;
+  const std::int64_t nb = st_.branch_steps;
+  const std::int64_t every = nb / cfg_.loading.samples_per_branch;
+  const double emax = cfg_.loading.max_strain;
+  const std::int64_t check = cfg_.safety.check_interval;
+  s.mu = st_.friction;
+  if (st_.phase_step == 0) {
+    if (loading) {
+      ++st_.cycle;
+      record_ = CycleRecord{};
+    }
+    sample(s);
+  }
+  while (st_.phase_step < nb) {
+    const std::int64_t k = st_.phase_step + 1;
+    const double eps = emax * static_cast<double>(loading ? k : nb - k) / static_cast<double>(nb);
+    const double H = st_.height0 * (1.0 - eps);
+    gs::advance(s, st_.center - 0.5 * H, st_.center + 0.5 * H);
+    ++st_.phase_step;
+    if (s.step % check == 0) check_health(s);
+    if (st_.phase_step % every == 0) {
+      sample(s);
+      if (progress) {
+        const double f = (static_cast<double>(st_.phase_step) / static_cast<double>(nb) + (loading ? 0.0 : 1.0)) / 2.0;
+        progress({st_.phase, st_.cycle, s.step, record_.samples.back().eps_yy, record_.samples.back().sigma_yy, f});
+      }
+    }
+  }
+  check_health(s);
+  st_.phase_step = 0;
+  if (loading) {
+    capture_peak(s);
+    const Sample& p = record_.samples.back();
+    ckpt::Event e = make_event("cycle_peak");
+    e.with("cycle", st_.cycle).with("step", s.step).with("eps_yy", p.eps_yy).with("sigma_yy", p.sigma_yy)
+        .with("sigma_xx", p.sigma_xx).with("coordination", p.coordination).with("porosity", p.porosity);
+    st_.phase = Phase::Unloading;
+    return {Boundary::CyclePeak, {e}, false};
+  }
+
+  BoundaryReport r{Boundary::CycleCompleted, {cycle_completed_event(s)}, false};
+  const bool stationary = st_.cycle >= cfg_.loading.min_cycles && st_.last_loop_distance >= 0 &&
+                          st_.last_loop_distance < cfg_.loading.loop_tolerance;
+  if (stationary || st_.cycle >= cfg_.loading.max_cycles) {
+    st_.phase = Phase::Finished;
+    st_.finish_reason = stationary ? "limit_cycle" : "max_cycles";
+    if (stationary) {
+      ckpt::Event lc = make_event("limit_cycle_reached");
+      lc.with("cycle", st_.cycle).with("loop_distance", st_.last_loop_distance)
+          .with("tolerance", cfg_.loading.loop_tolerance);
+      r.events.push_back(lc);
+    }
+    r.finished = true;
+  } else {
+    st_.phase = Phase::Loading;
+  }
+  return r;
+}
+
+ckpt::Event Protocol::cycle_completed_event(const System& s) {
+  const std::vector<Sample>& smp = record_.samples;
+  std::vector<double> loop;
+  loop.reserve(smp.size());
+  double peak = 0.0, area = 0.0;
+  for (std::size_t k = 0; k < smp.size(); ++k) {
+    loop.push_back(smp[k].sigma_yy);
+    peak = std::max(peak, std::fabs(smp[k].sigma_yy));
+    // Loop area: integral of sigma_yy d eps_yy around the loop (trapezoids), i.e. the energy
+    // dissipated per unit volume and cycle [J/m^3]; the branch change carries d eps = 0.
+    if (k > 0 && smp[k].phase == smp[k - 1].phase)
+      area += 0.5 * (smp[k].sigma_yy + smp[k - 1].sigma_yy) * (smp[k].eps_yy - smp[k - 1].eps_yy);
+  }
+  // Distance between successive loops sampled on the same strain grid: RMS difference of
+  // sigma_yy relative to this loop's peak |sigma_yy|.
+  if (st_.previous_loop.size() == loop.size() && peak > 0.0) {
+    double sum = 0.0;
+    for (std::size_t k = 0; k < loop.size(); ++k) sum += (loop[k] - st_.previous_loop[k]) * (loop[k] - st_.previous_loop[k]);
+    st_.last_loop_distance = std::sqrt(sum / static_cast<double>(loop.size())) / peak;
+  } else {
+    st_.last_loop_distance = -1.0;
+  }
+  st_.previous_loop = loop;
+
+  // Achieved inertial number I = rate 2Rav sqrt(rho / P), P = (sigma_xx + sigma_yy) / 2,
+  // at the peak and at half the maximum strain of the loading branch.
+  const auto inertial = [&](const Sample& m) {
+    const double P = 0.5 * (m.sigma_xx + m.sigma_yy);
+    return P > 0 ? st_.strain_rate * 2.0 * cfg_.packing.mean_radius * std::sqrt(cfg_.packing.density / P) : -1.0;
+  };
+  const std::size_t S = static_cast<std::size_t>(cfg_.loading.samples_per_branch);
+  ckpt::Event e = make_event("cycle_completed");
+  e.with("cycle", st_.cycle)
+      .with("step", s.step)
+      .with("sigma_yy_peak", smp.size() > S ? smp[S].sigma_yy : 0.0)
+      .with("loop_area", area)
+      .with("loop_distance", st_.last_loop_distance)
+      .with("residual_porosity", smp.back().porosity)
+      .with("inertial_number_peak", smp.size() > S ? inertial(smp[S]) : -1.0)
+      .with("inertial_number_mid", smp.size() > S / 2 ? inertial(smp[S / 2]) : -1.0);
+  return e;
+}
+
+void Protocol::capture_peak(const System& s) {
+  const Grains& g = s.grains;
+  const PairList& pl = s.pairs;
+  const Sample& p = record_.samples.back();
+  ckpt::Group top;
+  top.attributes = {{"cycle", st_.cycle}, {"step", s.step}, {"time", s.time}, {"eps_yy", p.eps_yy},
+                    {"sigma_xx", p.sigma_xx}, {"sigma_yy", p.sigma_yy}, {"sigma_xy", p.sigma_xy},
+                    {"mean_radius", cfg_.packing.mean_radius}, {"width", s.walls.width},
+                    {"y_bottom", s.walls.y_bottom}, {"y_top", s.walls.y_top}};
+  ckpt::Group grains;
+  grains.columns = {{"id", g.id}, {"x", g.x}, {"y", g.y}, {"radius", g.radius}};
+  std::vector<std::int64_t> ci, cj;
+  std::vector<double> fn, ft, ov, bx, by, nx, ny;
+  for (std::size_t q = 0; q < pl.size(); ++q) {
+    if (pl.overlap[q] <= 0.0) continue;
+    const double d = g.radius[pl.i[q]] + g.radius[pl.j[q]] - pl.overlap[q];
+    ci.push_back(pl.i[q]);
+    cj.push_back(pl.j[q]);
+    fn.push_back(pl.fn[q]);
+    ft.push_back(pl.ft[q]);
+    ov.push_back(pl.overlap[q]);
+    bx.push_back(d * pl.nx[q]);
+    by.push_back(d * pl.ny[q]);
+    nx.push_back(pl.nx[q]);
+    ny.push_back(pl.ny[q]);
+  }
+  ckpt::Group contacts;
+  contacts.columns = {{"i", ci}, {"j", cj}, {"normal_force", fn}, {"tangential_force", ft}, {"overlap", ov},
+                      {"branch_x", bx}, {"branch_y", by}, {"normal_x", nx}, {"normal_y", ny}};
+  std::vector<std::int64_t> wg, ww;
+  std::vector<double> wfn, wft, wov;
+  for (std::size_t k = 0; k < g.size(); ++k) {
+    if (s.wall.overlap_bottom[k] > 0.0) {
+      wg.push_back(static_cast<std::int64_t>(k));
+      ww.push_back(0);
+      wfn.push_back(s.wall.fn_bottom[k]);
+      wft.push_back(s.wall.ft_bottom[k]);
+      wov.push_back(s.wall.overlap_bottom[k]);
+    }
+    if (s.wall.overlap_top[k] > 0.0) {
+      wg.push_back(static_cast<std::int64_t>(k));
+      ww.push_back(1);
+      wfn.push_back(s.wall.fn_top[k]);
+      wft.push_back(s.wall.ft_top[k]);
+      wov.push_back(s.wall.overlap_top[k]);
+    }
+  }
+  ckpt::Group walls;
+  walls.columns = {{"grain", wg}, {"wall", ww}, {"normal_force", wfn}, {"tangential_force", wft}, {"overlap", wov}};
+  record_.peak = {{"peak", top}, {"peak/grains", grains}, {"peak/contacts", contacts}, {"peak/wall_contacts", walls}};
+}
+
+}  // namespace gs

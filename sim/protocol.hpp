@@ -1,0 +1,118 @@
+#pragma once
+// The protocol of Sec. II as an explicit state machine whose transitions are the journal's
+// events: compaction (mu = 0, walls close until porosity < psi) -> relaxation -> cycles of
+// loading to eps_yy^max and unloading to 0 -> ... until the hysteresis loop is stationary
+// (limit cycle) or max cycles. The protocol never opens files: it returns at each boundary
+// with its events, and the runner (runner.hpp) persists them.
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "checkpoints/checkpoint.hpp"
+#include "checkpoints/journal.hpp"
+#include "sim/config.hpp"
+#include "sim/system.hpp"
+
+namespace gs {
+
+enum class Phase : std::int64_t { Compaction = 0, Relaxation = 3, Loading = 1, Unloading = 2, Finished = 4 };
+const char* phase_name(Phase p);
+Phase phase_from_name(const std::string& name);  // throws std::invalid_argument
+
+// One point of the stress-strain series (the /samples table).
+struct Sample {
+  std::int64_t step = 0;
+  double time = 0, eps_yy = 0, sigma_xx = 0, sigma_yy = 0, sigma_xy = 0;
+  double wall_force_bottom = 0, wall_force_top = 0, porosity = 0, coordination = 0, kinetic_energy = 0;
+  std::int64_t phase = 0;  // 0 compaction/relaxation, 1 loading, 2 unloading
+};
+
+// Everything the protocol needs to continue bit for bit (checkpointed in /state/protocol).
+struct ProtocolState {
+  Phase phase = Phase::Compaction;
+  std::int64_t cycle = 0;          // 0 before cycling; k during and after cycle k
+  std::int64_t phase_step = 0;     // steps taken in the current phase / branch
+  double friction = 0;             // mu of the cycles
+  // Compaction: each wall's start position and speed; relaxation: KE when the walls stopped.
+  double compaction_y_bottom = 0, compaction_y_top = 0, compaction_speed = 0;
+  double relax_kinetic0 = 0;
+  // Cycling: reference height H0 and centre, branch length in steps, strain rate.
+  double height0 = 0, center = 0, strain_rate = 0;
+  std::int64_t branch_steps = 0;
+  double last_loop_distance = -1;  // < 0 before two loops exist
+  std::vector<double> previous_loop;  // sigma_yy of the last complete loop [Pa]
+  std::string rng_state;
+  std::string finish_reason;       // "limit_cycle" or "max_cycles" once finished
+};
+
+// What one cycle leaves for its checkpoint beyond the state.
+struct CycleRecord {
+  std::vector<Sample> samples;
+  std::map<std::string, ckpt::Group> peak;   // "peak", "peak/grains", "peak/contacts", ...
+};
+
+struct Progress {
+  Phase phase;
+  std::int64_t cycle, step;
+  double eps_yy, sigma_yy;
+  double fraction;  // of the current phase (compaction, relaxation) or cycle
+};
+
+inline ckpt::Event make_event(std::string type) {
+  ckpt::Event e;
+  e.type = std::move(type);
+  return e;
+}
+
+enum class Boundary { CompactionDone, CyclePeak, CycleCompleted };
+
+struct BoundaryReport {
+  Boundary kind;
+  std::vector<ckpt::Event> events;  // to journal, in order
+  bool finished = false;            // the protocol reached its end with this boundary
+};
+
+// A numerical blow-up (NaN, overlap beyond the bound, grain through a wall). Exit code 1.
+class NumericalFailure : public std::runtime_error {
+ public:
+  NumericalFailure(std::int64_t step, const std::string& reason)
+      : std::runtime_error(reason), step(step) {}
+  std::int64_t step;
+};
+
+class Protocol {
+ public:
+  // A new protocol at the start of compaction of system `s`.
+  Protocol(const Config& c, const System& s);
+  // A protocol restored from a checkpoint.
+  Protocol(const Config& c, ProtocolState st) : cfg_(c), st_(std::move(st)) {}
+
+  // Advance `s` to the next boundary. `progress` is called at every sample.
+  BoundaryReport advance(System& s, const std::function<void(const Progress&)>& progress);
+
+  const ProtocolState& state() const { return st_; }
+  ProtocolState& state() { return st_; }
+  CycleRecord& record() { return record_; }
+  bool finished() const { return st_.phase == Phase::Finished; }
+  double wall_speed() const { return 0.5 * st_.strain_rate * st_.height0; }
+
+ private:
+  BoundaryReport compact(System& s, const std::function<void(const Progress&)>& progress);
+  BoundaryReport branch(System& s, const std::function<void(const Progress&)>& progress);
+  void sample(System& s);
+  void check_health(const System& s) const;
+  void capture_peak(const System& s);
+  ckpt::Event cycle_completed_event(const System& s);
+
+  Config cfg_;
+  ProtocolState st_;
+  CycleRecord record_;
+};
+
+// Strain rate from the inertial-number target: I = rate * 2 Rav * sqrt(rho / P_ref).
+double strain_rate_for(const Config& c);
+
+}  // namespace gs

@@ -1,0 +1,339 @@
+#include "sim/runner.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "checkpoints/checkpoint.hpp"
+#include "checkpoints/journal.hpp"
+#include "checkpoints/xdmf.hpp"
+#include "gs/version.hpp"
+#include "sim/generate.hpp"
+#include "sim/measure.hpp"
+#include "sim/protocol.hpp"
+#include "sim/snapshot.hpp"
+
+namespace fs = std::filesystem;
+
+namespace gs {
+
+namespace {
+
+std::string checkpoint_name(std::int64_t cycle) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "cycle-%04lld.h5", static_cast<long long>(cycle));
+  return buf;
+}
+
+void write_text_atomic(const fs::path& file, const std::string& text) {
+  const fs::path tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error(file.string() + ": cannot write");
+  }
+  fs::rename(tmp, file);
+}
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw UsageError(file.string() + ": cannot read (is this a run directory?)");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+std::string format_duration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const long s = std::lround(seconds);
+  char buf[32];
+  if (s >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm", s / 3600, (s % 3600) / 60);
+  else if (s >= 60) std::snprintf(buf, sizeof buf, "%ldm%02lds", s / 60, s % 60);
+  else std::snprintf(buf, sizeof buf, "%lds", s);
+  return buf;
+}
+
+// Progress: an updating bar on a TTY, one plain line per boundary otherwise.
+class ProgressView {
+ public:
+  ProgressView(bool enabled, std::int64_t max_cycles)
+      : tty_(enabled && isatty(STDERR_FILENO)), enabled_(enabled), max_cycles_(max_cycles),
+        start_(std::chrono::steady_clock::now()) {}
+
+  void update(const Progress& p, std::int64_t start_step) {
+    if (!tty_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::milliseconds(200)) return;
+    last_ = now;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const double done_steps = static_cast<double>(p.step - start_step);
+    std::string eta = "?";
+    if (p.cycle > 0 && done_steps > 0) {
+      // Remaining work up to max cycles (an upper bound: the limit cycle may come earlier).
+      const double remaining_cycles = static_cast<double>(max_cycles_ - p.cycle) + (1.0 - p.fraction);
+      eta = "<" + format_duration(remaining_cycles * steps_per_cycle_ * elapsed / done_steps);
+    }
+    const int width = 24;
+    const int fill = static_cast<int>(std::clamp(p.fraction, 0.0, 1.0) * width);
+    std::fprintf(stderr, "\r\033[Kcycle %lld/%lld %-10s [%s%s] eps=%.4f sigma_yy=%.3e Pa  %.0f steps/s  ETA %s",
+                 static_cast<long long>(p.cycle), static_cast<long long>(max_cycles_), phase_name(p.phase),
+                 std::string(fill, '#').c_str(), std::string(width - fill, '.').c_str(), p.eps_yy, p.sigma_yy,
+                 elapsed > 0 ? done_steps / elapsed : 0.0, eta.c_str());
+    std::fflush(stderr);
+  }
+  void line(const std::string& text) {
+    if (!enabled_) return;
+    if (tty_) std::fprintf(stderr, "\r\033[K");
+    std::fprintf(stdout, "%s\n", text.c_str());
+    std::fflush(stdout);
+  }
+  void set_steps_per_cycle(double n) { steps_per_cycle_ = n; }
+
+ private:
+  bool tty_, enabled_;
+  std::int64_t max_cycles_;
+  double steps_per_cycle_ = 0;
+  std::chrono::steady_clock::time_point start_, last_{};
+};
+
+double number(const ckpt::Event& e, const char* key) {
+  const ckpt::EventValue* v = e.find(key);
+  if (!v) return NAN;
+  if (auto d = std::get_if<double>(v)) return *d;
+  if (auto i = std::get_if<std::int64_t>(v)) return static_cast<double>(*i);
+  return NAN;
+}
+
+// Drives protocol and system between boundaries and persists each boundary.
+class Driver {
+ public:
+  Driver(const Config& cfg, const fs::path& dir, const RunInfo& info, const RunOptions& opt)
+      : cfg_(cfg), dir_(dir), info_(info), opt_(opt), journal_(dir / "journal.jsonl"),
+        view_(opt.progress, cfg.loading.max_cycles) {}
+
+  ckpt::Journal& journal() { return journal_; }
+  ProgressView& view() { return view_; }
+
+  int loop(System& s, Protocol& proto) {
+    const std::int64_t start_step = s.step;
+    const auto progress = [&](const Progress& p) { view_.update(p, start_step); };
+    try {
+      while (!proto.finished()) {
+        view_.set_steps_per_cycle(2.0 * static_cast<double>(proto.state().branch_steps));
+        BoundaryReport r = proto.advance(s, progress);
+        if (r.kind == Boundary::CyclePeak) {
+          for (auto& e : r.events) journal_.append(e);
+          continue;
+        }
+        // A checkpoint boundary: the neighbour list is rebuilt here in every run, so a resumed
+        // run continues from exactly the list an uninterrupted one has.
+        build_neighbors(s);
+        const std::int64_t cycle = proto.state().cycle;
+        const std::string name = checkpoint_name(cycle);
+        const fs::path file = dir_ / "checkpoints" / name;
+        proto.state().rng_state = rng_state_;
+        ckpt::Checkpoint c = make_checkpoint(s, proto.state(), proto.record(), info_);
+        const auto t0 = std::chrono::steady_clock::now();
+        ckpt::write_atomic(c, file);
+        const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const ckpt::Checkpoint written = ckpt::read(file);  // digest as stored
+        ckpt::write_xdmf(written, file, fs::path(file).replace_extension(".xmf"));
+        const std::string digest = std::get<std::string>(written.root.at("state_digest"));
+        ckpt::Event& main_event = boundary_event(r);
+        main_event.with("checkpoint", "checkpoints/" + name).with("digest", digest)
+            .with("write_seconds", write_s).with("bytes", static_cast<std::int64_t>(fs::file_size(file)));
+        for (auto& e : r.events) journal_.append(e);
+        report(r.kind, main_event, name);
+        if (r.finished) {
+          ckpt::Event fin = make_event("run_finished");
+          fin.with("reason", proto.state().finish_reason).with("cycles", cycle).with("step", s.step)
+              .with("checkpoint", "checkpoints/" + name);
+          journal_.append(fin);
+          view_.line("finished: " + proto.state().finish_reason + " after cycle " + std::to_string(cycle) +
+                     "; checkpoints in " + (dir_ / "checkpoints").string());
+          return 0;
+        }
+        if (opt_.stop_after_cycle >= 0 && cycle >= opt_.stop_after_cycle) {
+          ckpt::Event stop = make_event("run_stopped");
+          stop.with("reason", std::string("--max-cycles")).with("cycle", cycle).with("step", s.step);
+          journal_.append(stop);
+          view_.line("stopped after cycle " + std::to_string(cycle) + " (--max-cycles); continue with: granular-sim resume " +
+                     dir_.string());
+          return 0;
+        }
+        proto.record() = CycleRecord{};
+      }
+    } catch (const NumericalFailure& f) {
+      ckpt::Event e = make_event("run_failed");
+      e.with("step", f.step).with("reason", std::string(f.what()));
+      journal_.append(e);
+      std::cerr << "granular-sim: run failed at step " << f.step << ": " << f.what()
+                << "\n  the last good checkpoint is kept in " << (dir_ / "checkpoints").string() << "\n";
+      return 1;
+    }
+    return 0;
+  }
+
+  void set_rng_state(std::string s) { rng_state_ = std::move(s); }
+
+ private:
+  // The event of a checkpoint boundary that names its checkpoint.
+  static ckpt::Event& boundary_event(BoundaryReport& r) {
+    for (auto& e : r.events)
+      if (e.type == "compaction_done" || e.type == "cycle_completed") return e;
+    throw std::logic_error("boundary without compaction_done or cycle_completed event");
+  }
+
+  void report(Boundary kind, const ckpt::Event& e, const std::string& name) {
+    if (kind == Boundary::CompactionDone) {
+      const ckpt::Event& d = e;
+      char buf[256];
+      std::snprintf(buf, sizeof buf, "compaction done: porosity %.4f, Z %.2f, H0 %.4f m, wall speed %.3g m/s, %lld steps/branch  -> %s",
+                    number(d, "porosity"), number(d, "coordination"), number(d, "height0"), number(d, "wall_speed"),
+                    static_cast<long long>(number(d, "branch_steps")), name.c_str());
+      view_.line(buf);
+      view_.line("cycle  sigma_yy_peak[Pa]  loop_distance  loop_area[J/m3]  residual_porosity  I_peak     checkpoint");
+      return;
+    }
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%5lld  %17.5e  %13.3e  %15.5e  %17.4f  %9.2e  %s",
+                  static_cast<long long>(number(e, "cycle")), number(e, "sigma_yy_peak"), number(e, "loop_distance"),
+                  number(e, "loop_area"), number(e, "residual_porosity"), number(e, "inertial_number_peak"), name.c_str());
+    view_.line(buf);
+  }
+
+  const Config& cfg_;
+  fs::path dir_;
+  RunInfo info_;
+  RunOptions opt_;
+  ckpt::Journal journal_;
+  ProgressView view_;
+  std::string rng_state_;
+};
+
+Packing initial_packing(const Config& cfg, Rng& rng, std::string& source) {
+  const std::string& file = cfg.packing.file;
+  if (file.empty()) {
+    source = "random";
+    return random_packing(cfg, rng);
+  }
+  source = file;
+  if (fs::path(file).extension() == ".h5") {
+    const ckpt::Checkpoint c = ckpt::read(file);
+    return packing_from_checkpoint(c, file);
+  }
+  return read_csv_packing(file, cfg);
+}
+
+System start_system(const Config& cfg, Packing p) {
+  const double r_min = *std::min_element(p.grains.radius.begin(), p.grains.radius.end());
+  System s = make_system(make_model(cfg, r_min), std::move(p.grains), p.walls);
+  s.mu = cfg.compaction.friction;
+  return s;
+}
+
+}  // namespace
+
+int run_new(const Config& cfg, const fs::path& run_dir, const RunOptions& opt) {
+  if (fs::exists(run_dir) && !(fs::is_directory(run_dir) && fs::is_empty(run_dir)))
+    throw UsageError(run_dir.string() + ": exists and is not empty; choose a new --out or continue it with "
+                     "'granular-sim resume " + run_dir.string() + "'");
+  set_threads(opt.threads);
+  // Generate before touching the disk, so a packing that cannot be made leaves nothing behind.
+  Rng rng(cfg.packing.seed);
+  std::string source;
+  Packing packing = initial_packing(cfg, rng, source);
+
+  fs::create_directories(run_dir / "checkpoints");
+  const std::string toml = to_toml(cfg);
+  write_text_atomic(run_dir / "run.toml", toml);
+  const RunInfo info{toml, run_id_of(toml)};
+  Driver driver(cfg, run_dir, info, opt);
+  ckpt::Event started = make_event("run_started");
+  started.with("producer", std::string(kProducer)).with("run_id", info.run_id).with("threads", static_cast<std::int64_t>(threads()))
+      .with("config", to_json(cfg));
+  driver.journal().append(started);
+
+  System s = start_system(cfg, std::move(packing));
+  driver.set_rng_state(rng.state());
+  ckpt::Event gen = make_event("packing_generated");
+  gen.with("source", source).with("grains", static_cast<std::int64_t>(s.grains.size())).with("porosity", porosity(s))
+      .with("smallest_radius", *std::min_element(s.grains.radius.begin(), s.grains.radius.end()))
+      .with("dt", s.model.dt).with("damping_ratio", s.model.zeta);
+  driver.journal().append(gen);
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "run %s: %zu grains (%s), porosity %.3f, dt %.3e s", run_dir.c_str(), s.grains.size(),
+                source.c_str(), porosity(s), s.model.dt);
+  driver.view().line(buf);
+  Protocol proto(cfg, s);
+  return driver.loop(s, proto);
+}
+
+int resume_run(const fs::path& run_dir, const RunOptions& opt) {
+  const fs::path toml_file = run_dir / "run.toml";
+  const std::string toml = read_text(toml_file);
+  const Config cfg = parse_config(toml, toml_file.string());
+  const RunInfo info{toml, run_id_of(toml)};
+  set_threads(opt.threads);
+  Driver driver(cfg, run_dir, info, opt);
+
+  // The newest checkpoint that reads, verifies and belongs to this run; skipped ones are
+  // journaled with the reason and left in place as evidence.
+  std::vector<std::pair<std::int64_t, fs::path>> found;
+  if (fs::is_directory(run_dir / "checkpoints"))
+    for (const auto& entry : fs::directory_iterator(run_dir / "checkpoints")) {
+      const std::string n = entry.path().filename().string();
+      long long k;
+      char tail[8];
+      if (std::sscanf(n.c_str(), "cycle-%lld.%3s", &k, tail) == 2 && std::string(tail) == "h5" &&
+          entry.path().extension() == ".h5")
+        found.emplace_back(k, entry.path());
+    }
+  std::sort(found.rbegin(), found.rend());
+  for (const auto& [k, file] : found) {
+    try {
+      const ckpt::Checkpoint c = ckpt::read(file);
+      const auto id = c.root.find("run_id");
+      if (id == c.root.end() || std::get<std::string>(id->second) != info.run_id)
+        throw ckpt::CheckpointError(file.string(), "/run_id", "belongs to another run (run_id differs from run.toml's)");
+      Restored r = restore(c, cfg, file.string());
+      ckpt::Event e = make_event("run_resumed");
+      e.with("checkpoint", "checkpoints/" + file.filename().string()).with("cycle", r.protocol.cycle)
+          .with("step", r.system.step).with("threads", static_cast<std::int64_t>(threads()));
+      driver.journal().append(e);
+      if (r.protocol.phase == Phase::Finished) {
+        driver.view().line("run already finished (" + r.protocol.finish_reason + ") at cycle " + std::to_string(r.protocol.cycle));
+        return 0;
+      }
+      driver.view().line("resumed " + run_dir.string() + " from " + file.filename().string());
+      driver.set_rng_state(r.protocol.rng_state);
+      Protocol proto(cfg, r.protocol);
+      return driver.loop(r.system, proto);
+    } catch (const ckpt::CheckpointError& err) {
+      ckpt::Event skip = make_event("checkpoint_skipped");
+      skip.with("checkpoint", "checkpoints/" + file.filename().string()).with("reason", std::string(err.what()));
+      driver.journal().append(skip);
+      std::cerr << "granular-sim: skipping " << file.string() << ": " << err.what() << "\n";
+    }
+  }
+  // No usable checkpoint: the run died before compaction ended; start it again from the
+  // configuration (generation is deterministic, so this is the same run).
+  ckpt::Event e = make_event("run_resumed");
+  e.with("checkpoint", std::string("none")).with("cycle", static_cast<std::int64_t>(-1)).with("step", static_cast<std::int64_t>(0));
+  driver.journal().append(e);
+  Rng rng(cfg.packing.seed);
+  std::string source;
+  System s = start_system(cfg, initial_packing(cfg, rng, source));
+  driver.set_rng_state(rng.state());
+  Protocol proto(cfg, s);
+  return driver.loop(s, proto);
+}
+
+}  // namespace gs

@@ -1,0 +1,225 @@
+#include "sim/snapshot.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <xxhash.h>
+
+#include "gs/version.hpp"
+#include "sim/generate.hpp"
+
+namespace gs {
+
+std::string run_id_of(const std::string& config_toml) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx",
+                static_cast<unsigned long long>(XXH3_64bits(config_toml.data(), config_toml.size())));
+  return buf;
+}
+
+namespace {
+
+std::vector<std::int64_t> widen(const std::vector<std::int32_t>& v) { return {v.begin(), v.end()}; }
+
+ckpt::Group samples_group(const std::vector<Sample>& smp) {
+  std::vector<std::int64_t> step, phase;
+  std::vector<double> t, e, sxx, syy, sxy, wb, wt, por, z, ke;
+  for (const Sample& m : smp) {
+    step.push_back(m.step);
+    phase.push_back(m.phase);
+    t.push_back(m.time);
+    e.push_back(m.eps_yy);
+    sxx.push_back(m.sigma_xx);
+    syy.push_back(m.sigma_yy);
+    sxy.push_back(m.sigma_xy);
+    wb.push_back(m.wall_force_bottom);
+    wt.push_back(m.wall_force_top);
+    por.push_back(m.porosity);
+    z.push_back(m.coordination);
+    ke.push_back(m.kinetic_energy);
+  }
+  ckpt::Group g;
+  g.columns = {{"step", step}, {"phase", phase}, {"time", t}, {"eps_yy", e}, {"sigma_xx", sxx},
+               {"sigma_yy", syy}, {"sigma_xy", sxy}, {"wall_force_bottom", wb}, {"wall_force_top", wt},
+               {"porosity", por}, {"coordination", z}, {"kinetic_energy", ke}};
+  return g;
+}
+
+}  // namespace
+
+ckpt::Checkpoint make_checkpoint(const System& s, const ProtocolState& p, const CycleRecord& rec,
+                                 const RunInfo& info) {
+  ckpt::Checkpoint c;
+  c.root = {{"producer", std::string(kProducer)}, {"run_id", info.run_id}, {"cycle", p.cycle},
+            {"step", s.step}, {"time", s.time}, {"config", info.config_toml}};
+  const Grains& g = s.grains;
+  ckpt::Group grains;
+  grains.columns = {{"id", g.id}, {"x", g.x}, {"y", g.y}, {"vx", g.vx}, {"vy", g.vy}, {"omega", g.omega},
+                    {"radius", g.radius}, {"mass", g.mass}, {"inertia", g.inertia}, {"fx", g.fx},
+                    {"fy", g.fy}, {"torque", g.torque}, {"wall_spring_bottom", g.wall_spring_bottom},
+                    {"wall_spring_top", g.wall_spring_top},
+                    {"wall_normal_force_bottom", s.wall.fn_bottom}, {"wall_tangential_force_bottom", s.wall.ft_bottom},
+                    {"wall_overlap_bottom", s.wall.overlap_bottom}, {"wall_normal_force_top", s.wall.fn_top},
+                    {"wall_tangential_force_top", s.wall.ft_top}, {"wall_overlap_top", s.wall.overlap_top}};
+  const ContactHistory h = contact_history(s);
+  ckpt::Group contacts;
+  contacts.columns = {{"i", widen(h.i)}, {"j", widen(h.j)}, {"spring", h.spring}, {"normal_force", h.fn},
+                      {"tangential_force", h.ft}, {"overlap", h.overlap}, {"normal_x", h.nx}, {"normal_y", h.ny}};
+  ckpt::Group walls;
+  walls.attributes = {{"width", s.walls.width}, {"y_bottom", s.walls.y_bottom}, {"y_top", s.walls.y_top},
+                      {"v_bottom", s.walls.v_bottom}, {"v_top", s.walls.v_top}};
+  ckpt::Group proto;
+  proto.attributes = {{"phase", std::string(phase_name(p.phase))}, {"cycle", p.cycle}, {"phase_step", p.phase_step},
+                      {"step", s.step}, {"time", s.time}, {"dt", s.model.dt}, {"friction", p.friction},
+                      {"mu_now", s.mu}, {"compaction_y_bottom", p.compaction_y_bottom},
+                      {"compaction_y_top", p.compaction_y_top}, {"compaction_speed", p.compaction_speed},
+                      {"relax_kinetic0", p.relax_kinetic0}, {"height0", p.height0}, {"center", p.center},
+                      {"strain_rate", p.strain_rate}, {"branch_steps", p.branch_steps},
+                      {"last_loop_distance", p.last_loop_distance}, {"rng_state", p.rng_state},
+                      {"finish_reason", p.finish_reason}};
+  proto.columns = {{"previous_loop_sigma_yy", p.previous_loop}};
+  c.groups = {{"state/grains", grains}, {"state/contacts", contacts}, {"state/walls", walls},
+              {"state/protocol", proto}, {"samples", samples_group(rec.samples)}};
+  for (const auto& [name, group] : rec.peak) c.groups[name] = group;
+  return c;
+}
+
+Restored restore(const ckpt::Checkpoint& c, const Config& cfg, const std::string& file) {
+  const ckpt::Group& gg = c.group("state/grains");
+  const std::string gw = "/state/grains";
+  Grains g;
+  g.id = gg.integers("id", gw);
+  const std::size_t n = g.id.size();
+  const auto column = [&](const char* name) {
+    const auto& v = gg.doubles(name, gw);
+    if (v.size() != n)
+      throw ckpt::CheckpointError(file, gw + "/" + name,
+                                  "expected " + std::to_string(n) + " rows like /state/grains/id, found " +
+                                      std::to_string(v.size()));
+    return v;
+  };
+  g.x = column("x");
+  g.y = column("y");
+  g.vx = column("vx");
+  g.vy = column("vy");
+  g.omega = column("omega");
+  g.radius = column("radius");
+  g.mass = column("mass");
+  g.inertia = column("inertia");
+  g.fx = column("fx");
+  g.fy = column("fy");
+  g.torque = column("torque");
+  g.wall_spring_bottom = column("wall_spring_bottom");
+  g.wall_spring_top = column("wall_spring_top");
+  WallContacts wall;
+  wall.fn_bottom = column("wall_normal_force_bottom");
+  wall.ft_bottom = column("wall_tangential_force_bottom");
+  wall.overlap_bottom = column("wall_overlap_bottom");
+  wall.fn_top = column("wall_normal_force_top");
+  wall.ft_top = column("wall_tangential_force_top");
+  wall.overlap_top = column("wall_overlap_top");
+  if (n == 0) throw ckpt::CheckpointError(file, gw, "no grains");
+
+  const ckpt::Group& wg = c.group("state/walls");
+  const std::string ww = "/state/walls";
+  Walls walls;
+  walls.width = wg.real("width", ww);
+  walls.y_bottom = wg.real("y_bottom", ww);
+  walls.y_top = wg.real("y_top", ww);
+  walls.v_bottom = wg.real("v_bottom", ww);
+  walls.v_top = wg.real("v_top", ww);
+
+  const ckpt::Group& pg = c.group("state/protocol");
+  const std::string pw = "/state/protocol";
+  ProtocolState p;
+  try {
+    p.phase = phase_from_name(pg.text("phase", pw));
+  } catch (const std::invalid_argument& e) {
+    throw ckpt::CheckpointError(file, pw + "/phase", e.what());
+  }
+  p.cycle = pg.integer("cycle", pw);
+  p.phase_step = pg.integer("phase_step", pw);
+  p.friction = pg.real("friction", pw);
+  p.compaction_y_bottom = pg.real("compaction_y_bottom", pw);
+  p.compaction_y_top = pg.real("compaction_y_top", pw);
+  p.compaction_speed = pg.real("compaction_speed", pw);
+  p.relax_kinetic0 = pg.real("relax_kinetic0", pw);
+  p.height0 = pg.real("height0", pw);
+  p.center = pg.real("center", pw);
+  p.strain_rate = pg.real("strain_rate", pw);
+  p.branch_steps = pg.integer("branch_steps", pw);
+  p.last_loop_distance = pg.real("last_loop_distance", pw);
+  p.rng_state = pg.text("rng_state", pw);
+  p.finish_reason = pg.text("finish_reason", pw);
+  p.previous_loop = pg.doubles("previous_loop_sigma_yy", pw);
+
+  // Masses and inertia are state, not recomputed: the checkpoint is the exact truth.
+  const double r_min = *std::min_element(g.radius.begin(), g.radius.end());
+  Model model = make_model(cfg, r_min);
+  const double dt = pg.real("dt", pw);
+  if (dt != model.dt)
+    throw ckpt::CheckpointError(file, pw + "/dt", "time step differs from the one run.toml gives");
+
+  Restored r;
+  System& s = r.system;
+  s.model = model;
+  s.grains = std::move(g);
+  s.walls = walls;
+  s.wall = std::move(wall);
+  s.mu = pg.real("mu_now", pw);
+  s.step = pg.integer("step", pw);
+  s.time = pg.real("time", pw);
+  build_neighbors(s);
+
+  const ckpt::Group& cg = c.group("state/contacts");
+  const std::string cw = "/state/contacts";
+  const auto& ci = cg.integers("i", cw);
+  const auto& cj = cg.integers("j", cw);
+  const auto contact_column = [&](const char* name) {
+    const auto& v = cg.doubles(name, cw);
+    if (v.size() != ci.size())
+      throw ckpt::CheckpointError(file, cw + "/" + name, "length differs from /state/contacts/i");
+    return v;
+  };
+  ContactHistory h;
+  h.spring = contact_column("spring");
+  h.fn = contact_column("normal_force");
+  h.ft = contact_column("tangential_force");
+  h.overlap = contact_column("overlap");
+  h.nx = contact_column("normal_x");
+  h.ny = contact_column("normal_y");
+  if (cj.size() != ci.size()) throw ckpt::CheckpointError(file, cw + "/j", "length differs from /state/contacts/i");
+  for (std::size_t q = 0; q < ci.size(); ++q) {
+    if (ci[q] < 0 || cj[q] <= ci[q] || cj[q] >= static_cast<std::int64_t>(n) ||
+        (q > 0 && (ci[q] < ci[q - 1] || (ci[q] == ci[q - 1] && cj[q] <= cj[q - 1]))))
+      throw ckpt::CheckpointError(file, cw, "contact " + std::to_string(q) + " is not a sorted pair i < j < N");
+    h.i.push_back(static_cast<std::int32_t>(ci[q]));
+    h.j.push_back(static_cast<std::int32_t>(cj[q]));
+  }
+  try {
+    set_history(s, h);
+  } catch (const std::invalid_argument& e) {
+    throw ckpt::CheckpointError(file, cw, e.what());
+  }
+  r.protocol = std::move(p);
+  return r;
+}
+
+Packing packing_from_checkpoint(const ckpt::Checkpoint& c, const std::string& file) {
+  const ckpt::Group& gg = c.group("state/grains");
+  const ckpt::Group& wg = c.group("state/walls");
+  const std::string gw = "/state/grains";
+  Packing p;
+  p.grains.id = gg.integers("id", gw);
+  const std::size_t n = p.grains.id.size();
+  p.grains.resize(n);
+  for (auto [name, dst] : {std::pair{"x", &p.grains.x}, {"y", &p.grains.y}, {"radius", &p.grains.radius}}) {
+    *dst = gg.doubles(name, gw);
+    if (dst->size() != n) throw ckpt::CheckpointError(file, gw + "/" + name, "length differs from /state/grains/id");
+  }
+  p.walls.width = wg.real("width", "/state/walls");
+  p.walls.y_bottom = wg.real("y_bottom", "/state/walls");
+  p.walls.y_top = wg.real("y_top", "/state/walls");
+  return p;
+}
+
+}  // namespace gs

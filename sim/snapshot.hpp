@@ -1,0 +1,36 @@
+#pragma once
+// Mapping between the engine's state and the checkpoint contract (docs/CHECKPOINT.md).
+// /state holds exactly what the step needs to continue bit for bit; everything else
+// (neighbour list, per-contact forces) is rebuilt on restore.
+#include <string>
+
+#include "checkpoints/checkpoint.hpp"
+#include "sim/config.hpp"
+#include "sim/protocol.hpp"
+#include "sim/system.hpp"
+
+namespace gs {
+
+struct RunInfo {
+  std::string config_toml;  // resolved configuration (run.toml)
+  std::string run_id;       // digest of config_toml: tells checkpoints of different runs apart
+};
+
+ckpt::Checkpoint make_checkpoint(const System& s, const ProtocolState& p, const CycleRecord& rec,
+                                 const RunInfo& info);
+
+struct Restored {
+  System system;
+  ProtocolState protocol;
+};
+// Throws ckpt::CheckpointError naming the dataset when something required is missing or
+// inconsistent (lengths, indices).
+Restored restore(const ckpt::Checkpoint& c, const Config& cfg, const std::string& file);
+
+// Grains and walls of a checkpoint's /state as a starting packing (packing.file = *.h5).
+struct Packing;
+Packing packing_from_checkpoint(const ckpt::Checkpoint& c, const std::string& file);
+
+std::string run_id_of(const std::string& config_toml);
+
+}  // namespace gs
