@@ -21,6 +21,7 @@ struct Config {
     double density = 2650.0;          // rho_g [kg/m^3] (Table I); disks of unit thickness
     std::uint64_t seed = 1;           // random placement
     std::string file;                 // "" = random placement; else a CSV (x,y,r) or a checkpoint
+    bool operator==(const Packing&) const = default;
   } packing;
   struct Contact {
     std::string law = "linear";       // "linear" spring-dashpot (Table I)
@@ -28,6 +29,7 @@ struct Config {
     double tangential_stiffness = 183.32e9;  // k_s [N/m per m of thickness] (Table I)
     double friction = 0.3;            // micro friction mu during cycling (Table I: 0.1, 0.3, 0.5)
     double poisson_ratio = 0.08;      // nu (Table I; unused by the linear law)
+    bool operator==(const Contact&) const = default;
   } contact;
   struct Damping {
     DampingMode mode = DampingMode::Restitution;
@@ -36,13 +38,16 @@ struct Config {
     double tangential_coefficient = 2e-7; // gamma_s [kg/(m s)] (mode coefficient; Table I value)
     double tangential_fraction = 0.5; // gamma_s / gamma_n in mode restitution
     double background = 0.0;          // drag rate relative to the affine velocity field [1/s]
+    bool operator==(const Damping&) const = default;
   } damping;
   struct Time {
     double step_fraction = 0.02;      // dt / t_c of the two smallest grains
     double step = 0.0;                // explicit dt [s]; 0 = derived from step_fraction
+    bool operator==(const Time&) const = default;
   } time;
   struct Neighbors {
     double skin = 0.2;                // Verlet skin in units of Rav
+    bool operator==(const Neighbors&) const = default;
   } neighbors;
   struct Compaction {
     double wall_speed = 5.0;          // each wall's speed towards the centre [m/s]
@@ -50,6 +55,7 @@ struct Config {
     double friction = 0.0;            // mu during compaction (Sec. II: 0)
     double relax_energy_fraction = 1e-4;  // relaxation ends when KE < this x KE at wall stop
     double relax_max_time = 0.02;     // relaxation ends at the latest after this time [s]
+    bool operator==(const Compaction&) const = default;
   } compaction;
   struct Loading {
     double max_strain = 0.1;          // eps_yy^max (Sec. II)
@@ -59,11 +65,16 @@ struct Config {
     std::int64_t max_cycles = 20;
     std::int64_t min_cycles = 3;
     double loop_tolerance = 0.01;     // limit cycle when successive loops differ by less
+    bool operator==(const Loading&) const = default;
   } loading;
   struct Safety {
     double max_overlap = 0.5;         // run fails if an overlap exceeds this x smaller radius
     std::int64_t check_interval = 1000;  // steps between NaN / overlap / escape checks
+    bool operator==(const Safety&) const = default;
   } safety;
+
+  // Field-by-field equality: parsing a written run.toml must give back the same Config.
+  bool operator==(const Config&) const = default;
 };
 
 // A bad input: names the file, the key and what was expected. Exit code 2.
@@ -93,10 +104,16 @@ Config load_config(const std::string& path);  // reads the file; missing file ->
 // The fully resolved configuration as TOML (every key, defaults filled in), parseable back to
 // an identical Config. Written to RUN/run.toml and into every checkpoint.
 std::string to_toml(const Config& c);
-// The same as JSON (via cereal), for the journal and `check --json`.
+// The same as JSON (via cereal), for the journal and `check --json`: one object per section,
+// on a single line so that it can be embedded in journal.jsonl.
 std::string to_json(const Config& c);
 // The parameter table as Markdown (docs/CONFIG.md) and as a plain text table (check --defaults).
 std::string parameter_table_markdown();
 std::string parameter_table_text();
+
+// Undamped contact duration of the two smallest grains, t_c = pi sqrt(m_eff / k_n) with
+// m_eff = m_min / 2 and m_min = rho pi (Rav (1 - delta))^2 (mass per unit thickness) [s].
+// The engine derives dt from it (time.step_fraction) and time.step is checked against it.
+double contact_time_min(const Config& c);
 
 }  // namespace gs
