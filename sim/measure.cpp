@@ -44,6 +44,41 @@ double porosity(const System& s) {
   return 1.0 - solid / (s.walls.width * s.walls.gap());
 }
 
+double segment_area(double r, double h) {
+  if (h >= r) return 0.0;
+  if (h <= -r) return std::numbers::pi * r * r;
+  return r * r * std::acos(h / r) - h * std::sqrt(r * r - h * h);
+}
+
+double lens_area(double r1, double r2, double d) {
+  if (d >= r1 + r2) return 0.0;
+  if (d <= std::fabs(r1 - r2)) {
+    const double r = std::min(r1, r2);
+    return std::numbers::pi * r * r;
+  }
+  // The chord sits at distance h1 from centre 1 and h2 = d - h1 from centre 2.
+  const double h1 = (d * d + r1 * r1 - r2 * r2) / (2.0 * d);
+  return segment_area(r1, h1) + segment_area(r2, d - h1);
+}
+
+double void_fraction(const System& s) {
+  const Grains& g = s.grains;
+  const PairList& pl = s.pairs;
+  double covered = 0.0;
+  for (double r : g.radius) covered += std::numbers::pi * r * r;
+  for (std::size_t p = 0; p < pl.size(); ++p) {
+    if (pl.overlap[p] <= 0.0) continue;
+    const double r1 = g.radius[pl.i[p]], r2 = g.radius[pl.j[p]];
+    covered -= lens_area(r1, r2, r1 + r2 - pl.overlap[p]);
+  }
+  // The part of a disk beyond a wall lies outside the box.
+  for (std::size_t k = 0; k < g.size(); ++k) {
+    if (s.wall.overlap_bottom[k] > 0.0) covered -= segment_area(g.radius[k], g.radius[k] - s.wall.overlap_bottom[k]);
+    if (s.wall.overlap_top[k] > 0.0) covered -= segment_area(g.radius[k], g.radius[k] - s.wall.overlap_top[k]);
+  }
+  return 1.0 - covered / (s.walls.width * s.walls.gap());
+}
+
 std::int64_t contacts_in_force(const System& s) {
   return std::count_if(s.pairs.fn.begin(), s.pairs.fn.end(), [](double f) { return f > 0.0; });
 }

@@ -15,8 +15,17 @@ struct Stress {
 };
 Stress contact_stress(const System& s);
 
-// Porosity 1 - (sum pi r^2) / (W H): the box area not covered by disks, overlaps not removed.
+// Box porosity 1 - (sum pi r^2) / (W H): overlaps counted twice. Depends on the wall gap
+// alone; the compaction criterion of Sec. II (walls stop when it falls below 15 %).
 double porosity(const System& s);
+// Void fraction with the lens-shaped overlap of every contact (grain-grain and grain-wall)
+// removed from the covered area: exact while no point lies in three disks, which holds for
+// overlaps much smaller than the radii. This is the porosity the samples record.
+double void_fraction(const System& s);
+// Area of the lens where two disks of radii r1, r2 at distance d overlap [m^2].
+double lens_area(double r1, double r2, double d);
+// Area of the circular segment of a disk of radius r cut by a line at distance h < r [m^2].
+double segment_area(double r, double h);
 
 // Mean coordination Z = 2 C / N over grain-grain contacts in force (fn > 0); walls excluded.
 double coordination(const System& s);

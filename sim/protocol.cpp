@@ -54,7 +54,7 @@ void Protocol::sample(System& s) {
   m.sigma_xy = sig.xy;
   m.wall_force_bottom = w.bottom;
   m.wall_force_top = w.top;
-  m.porosity = porosity(s);
+  m.porosity = void_fraction(s);
   m.coordination = coordination(s);
   m.kinetic_energy = kinetic_energy(s);
   m.phase = st_.phase == Phase::Loading ? 1 : st_.phase == Phase::Unloading ? 2 : 0;
@@ -142,6 +142,7 @@ BoundaryReport Protocol::compact(System& s, const std::function<void(const Progr
       .with("time", s.time)
       .with("relaxation_steps", st_.phase_step)
       .with("porosity", porosity(s))
+      .with("void_fraction", void_fraction(s))
       .with("coordination", coordination(s))
       .with("kinetic_energy", kinetic_energy(s))
       .with("sigma_yy", record_.samples.back().sigma_yy)
