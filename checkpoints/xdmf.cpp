@@ -1,0 +1,236 @@
+// XDMF 2 sidecars (docs/CHECKPOINT.md, "Viewing in ParaView"). The XMF only describes the
+// datasets already in the checkpoint; nothing is copied. Checked against ParaView 5.11's
+// "XDMF Reader" (Xdmf2, vtkXdmfReader):
+//  - grains are a Polyvertex topology (one vertex cell per grain) over an X_Y geometry, so
+//    the two 1-D columns x and y are used as they are stored;
+//  - contacts are a Polyline topology with two nodes per element whose connectivity is
+//    JOIN($0, $1) of the columns i and j: Xdmf2's JOIN interleaves its arguments into the
+//    C x 2 array (i0 j0 i1 j1 ...) that the topology needs.
+#include "checkpoints/xdmf.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <optional>
+#include <sstream>
+
+namespace gs::ckpt {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The pairs of tables drawn: grains as points, contacts between them as segments.
+constexpr const char* kParents[] = {"state", "peak"};
+
+std::string escape_xml(const std::string& s) {
+  std::string out;
+  for (char ch : s) {
+    switch (ch) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default: out += ch;
+    }
+  }
+  return out;
+}
+
+std::string shortest(double v) {
+  char text[32];
+  const auto r = std::to_chars(text, text + sizeof text, v);
+  return std::string(text, r.ptr);
+}
+
+std::size_t length(const Column& c) {
+  return std::visit([](const auto& v) { return v.size(); }, c);
+}
+
+bool is_double(const Column& c) { return std::holds_alternative<std::vector<double>>(c); }
+
+// One 1-D dataset of the checkpoint, by reference.
+std::string data_item(const std::string& h5, const std::string& dataset, const Column& c) {
+  return "<DataItem Dimensions=\"" + std::to_string(length(c)) + "\" NumberType=\"" +
+         (is_double(c) ? "Float" : "Int") + "\" Precision=\"8\" Format=\"HDF\">" +
+         escape_xml(h5 + ":" + dataset) + "</DataItem>";
+}
+
+// Number of grains when the group can be drawn: x and y present, float64, equal, non-empty.
+// Zero-row grids are left out because the Xdmf2 reader does not accept zero dimensions.
+std::optional<std::size_t> drawable_points(const Group& g) {
+  const auto x = g.columns.find("x");
+  const auto y = g.columns.find("y");
+  if (x == g.columns.end() || y == g.columns.end()) return std::nullopt;
+  if (!is_double(x->second) || !is_double(y->second)) return std::nullopt;
+  const std::size_t n = length(x->second);
+  if (n == 0 || length(y->second) != n) return std::nullopt;
+  return n;
+}
+
+// Number of contacts when i and j are int64 columns of the same, non-zero length.
+std::optional<std::size_t> drawable_segments(const Group& g) {
+  const auto i = g.columns.find("i");
+  const auto j = g.columns.find("j");
+  if (i == g.columns.end() || j == g.columns.end()) return std::nullopt;
+  if (is_double(i->second) || is_double(j->second)) return std::nullopt;
+  const std::size_t n = length(i->second);
+  if (n == 0 || length(j->second) != n) return std::nullopt;
+  return n;
+}
+
+struct GridContext {
+  std::string h5;                // reference to the checkpoint, relative to the XMF
+  std::optional<double> time;    // simulated time of the snapshot
+};
+
+void open_grid(std::ostream& out, const std::string& name, const GridContext& ctx) {
+  out << "    <Grid Name=\"" << escape_xml(name) << "\" GridType=\"Uniform\">\n";
+  if (ctx.time) out << "      <Time Value=\"" << shortest(*ctx.time) << "\"/>\n";
+}
+
+void geometry(std::ostream& out, const std::string& grains_path, const Group& grains,
+              const GridContext& ctx) {
+  out << "      <Geometry GeometryType=\"X_Y\">\n"
+      << "        " << data_item(ctx.h5, grains_path + "/x", grains.columns.at("x")) << "\n"
+      << "        " << data_item(ctx.h5, grains_path + "/y", grains.columns.at("y")) << "\n"
+      << "      </Geometry>\n";
+}
+
+// Every column of `g` with `rows` entries, except the ones the grid is built from.
+void attributes(std::ostream& out, const std::string& path, const Group& g, std::size_t rows,
+                const char* center, std::initializer_list<const char*> skip,
+                const GridContext& ctx) {
+  for (const auto& [name, column] : g.columns) {
+    bool structural = false;
+    for (const char* s : skip) structural = structural || name == s;
+    if (structural || length(column) != rows) continue;
+    out << "      <Attribute Name=\"" << escape_xml(name) << "\" AttributeType=\"Scalar\" Center=\""
+        << center << "\">\n"
+        << "        " << data_item(ctx.h5, path + "/" + name, column) << "\n"
+        << "      </Attribute>\n";
+  }
+}
+
+void grains_grid(std::ostream& out, const std::string& parent, const Group& grains,
+                 std::size_t n, const GridContext& ctx) {
+  const std::string path = "/" + parent + "/grains";
+  open_grid(out, parent + "/grains", ctx);
+  out << "      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
+      << "\" NodesPerElement=\"1\"/>\n";
+  geometry(out, path, grains, ctx);
+  attributes(out, path, grains, n, "Node", {"x", "y"}, ctx);
+  out << "    </Grid>\n";
+}
+
+void contacts_grid(std::ostream& out, const std::string& parent, const Group& contacts,
+                   std::size_t n, const Group& grains, const GridContext& ctx) {
+  const std::string path = "/" + parent + "/contacts";
+  open_grid(out, parent + "/contacts", ctx);
+  out << "      <Topology TopologyType=\"Polyline\" NumberOfElements=\"" << n
+      << "\" NodesPerElement=\"2\">\n"
+      << "        <DataItem ItemType=\"Function\" Function=\"JOIN($0, $1)\" Dimensions=\"" << n
+      << " 2\" NumberType=\"Int\" Precision=\"8\">\n"
+      << "          " << data_item(ctx.h5, path + "/i", contacts.columns.at("i")) << "\n"
+      << "          " << data_item(ctx.h5, path + "/j", contacts.columns.at("j")) << "\n"
+      << "        </DataItem>\n"
+      << "      </Topology>\n";
+  geometry(out, "/" + parent + "/grains", grains, ctx);
+  attributes(out, path, contacts, n, "Cell", {"i", "j"}, ctx);
+  out << "    </Grid>\n";
+}
+
+// The checkpoint's time labels every grid, peak included (its own time is /peak/time):
+// one time per file is what lets ParaView play a cycle-*.xmf series in order.
+std::optional<double> time_of(const Checkpoint& c) {
+  const auto t = c.root.find("time");
+  if (t == c.root.end() || !std::holds_alternative<double>(t->second)) return std::nullopt;
+  return std::get<double>(t->second);
+}
+
+std::string render(const Checkpoint& c, const std::string& h5) {
+  std::ostringstream out;
+  out << "<?xml version=\"1.0\" ?>\n"
+      << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+      << "<!-- Written by granular-solids beside " << escape_xml(h5)
+      << "; open with ParaView's \"XDMF Reader\" (docs/CHECKPOINT.md). -->\n"
+      << "<Xdmf Version=\"2.0\">\n"
+      << "  <Domain>\n";
+  for (const std::string parent : kParents) {
+    const auto grains = c.groups.find(parent + "/grains");
+    if (grains == c.groups.end()) continue;
+    const auto n = drawable_points(grains->second);
+    if (!n) continue;
+    const GridContext ctx{h5, time_of(c)};
+    grains_grid(out, parent, grains->second, *n, ctx);
+    const auto contacts = c.groups.find(parent + "/contacts");
+    if (contacts == c.groups.end()) continue;
+    if (const auto m = drawable_segments(contacts->second))
+      contacts_grid(out, parent, contacts->second, *m, grains->second, ctx);
+  }
+  out << "  </Domain>\n"
+      << "</Xdmf>\n";
+  return out.str();
+}
+
+// The checkpoint as seen from the XMF's directory, so that the pair can be moved together.
+std::string reference_to(const fs::path& h5, const fs::path& xmf) {
+  const fs::path from = fs::absolute(xmf).lexically_normal().parent_path();
+  const fs::path rel = fs::absolute(h5).lexically_normal().lexically_relative(from);
+  return rel.empty() ? h5.filename().string() : rel.generic_string();
+}
+
+// ---------------------------------------------------------------------------------------
+// Atomic replacement, as for the checkpoint: tmp, fsync, rename, fsync the directory.
+
+[[noreturn]] void fail(const fs::path& xmf, const std::string& what) {
+  throw CheckpointError(xmf.string(), "", what + ": " + std::strerror(errno));
+}
+
+void write_and_sync(const fs::path& file, const std::string& text, const fs::path& xmf) {
+  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail(xmf, "cannot create " + file.string());
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      ::close(fd);
+      fail(xmf, "cannot write " + file.string());
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  const int synced = ::fsync(fd);
+  if (::close(fd) != 0 || synced != 0) fail(xmf, "cannot sync " + file.string());
+}
+
+void sync_directory(const fs::path& xmf) {
+  const fs::path dir = xmf.has_parent_path() ? xmf.parent_path() : fs::path(".");
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) fail(xmf, "cannot open its directory");
+  const int status = ::fsync(fd);
+  ::close(fd);
+  if (status != 0) fail(xmf, "cannot sync its directory");
+}
+
+}  // namespace
+
+void write_xdmf(const Checkpoint& c, const fs::path& h5, const fs::path& xmf) {
+  const std::string text = render(c, reference_to(h5, xmf));
+  fs::path tmp = xmf;
+  tmp += ".tmp";
+  try {
+    write_and_sync(tmp, text, xmf);
+    if (::rename(tmp.c_str(), xmf.c_str()) != 0) fail(xmf, "cannot rename " + tmp.string());
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw;
+  }
+  sync_directory(xmf);
+}
+
+}  // namespace gs::ckpt
