@@ -525,6 +525,12 @@ void fsync_path(const fs::path& p, int flags, const Site& site) {
   if (status != 0) fail_errno(site, "cannot sync " + p.string());
 }
 
+// Removes a half-written PATH.tmp; anything else of that name (a directory) is not ours.
+void remove_temporary(const fs::path& tmp) {
+  std::error_code ignored;
+  if (fs::is_regular_file(fs::symlink_status(tmp, ignored))) fs::remove(tmp, ignored);
+}
+
 fs::path directory_of(const fs::path& p) {
   return p.has_parent_path() ? p.parent_path() : fs::path(".");
 }
@@ -750,8 +756,7 @@ void write_atomic(Checkpoint c, const fs::path& path) {
     if (::rename(tmp.c_str(), path.c_str()) != 0)
       fail_errno(site, "cannot rename " + tmp.string() + " over it");
   } catch (...) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
+    remove_temporary(tmp);
     throw;
   }
   // The rename is durable only once the directory entry is on disk.

@@ -215,8 +215,8 @@ std::string decode_line(const std::string& line, Event& e) {
   rj::Document d;
   d.Parse<kParseFlags>(line.data(), line.size());
   if (d.HasParseError())
-    return std::string("not valid JSON (") + rj::GetParseError_En(d.GetParseError()) +
-           " at offset " + std::to_string(d.GetErrorOffset()) + ")";
+    return "not valid JSON at offset " + std::to_string(d.GetErrorOffset()) + ": " +
+           rj::GetParseError_En(d.GetParseError());
   if (!d.IsObject()) return "not a JSON object";
   const auto type = d.FindMember("event");
   if (type == d.MemberEnd() || !type->value.IsString()) return "no string \"event\" member";

@@ -226,8 +226,9 @@ void write_xdmf(const Checkpoint& c, const fs::path& h5, const fs::path& xmf) {
     write_and_sync(tmp, text, xmf);
     if (::rename(tmp.c_str(), xmf.c_str()) != 0) fail(xmf, "cannot rename " + tmp.string());
   } catch (...) {
+    // Only a half-written file of ours; a directory of that name is not ours to remove.
     std::error_code ignored;
-    fs::remove(tmp, ignored);
+    if (fs::is_regular_file(fs::symlink_status(tmp, ignored))) fs::remove(tmp, ignored);
     throw;
   }
   sync_directory(xmf);

@@ -90,6 +90,12 @@ Checkpoint realistic(std::size_t n = 1000, bool with_peak = true) {
   protocol.attributes["dt"] = 2.5e-6;
   protocol.attributes["friction"] = 0.3;
   protocol.attributes["rng_state"] = std::string("13 7 42 99");
+  // More than 8 attributes: HDF5 then switches to dense (heap) attribute storage, which
+  // must be as deterministic as the compact one.
+  protocol.attributes["height0"] = 0.061;
+  protocol.attributes["strain_rate"] = 0.02;
+  protocol.attributes["phase_step"] = std::int64_t{1234};
+  protocol.attributes["branch_steps"] = std::int64_t{400'000};
   protocol.columns["loop_eps"] = uniform(rng, 50, 0.0, 0.1);
   protocol.columns["loop_sigma_yy"] = uniform(rng, 50, 0.0, 1e5);
 
@@ -420,6 +426,7 @@ TEST_F(CheckpointTest, FailedWriteLeavesPreviousFileIntact) {
   EXPECT_EQ(e.file(), path.string());
   EXPECT_EQ(bytes_of(path), before);
   EXPECT_NO_THROW(read(path));
+  EXPECT_TRUE(fs::is_directory(dir_ / "cycle-0002.h5.tmp"));  // not ours to remove
 }
 
 TEST_F(CheckpointTest, FailureHalfwayThroughRemovesTheTemporaryFile) {
