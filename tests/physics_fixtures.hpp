@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <stdexcept>
 #include <vector>
 
 #include "sim/generate.hpp"
@@ -118,6 +119,7 @@ struct LoosePacking {
   Walls walls;
 };
 inline LoosePacking loose_packing(int cols, int rows, double cell, double delta, std::uint64_t seed) {
+  if (cell < 2.0 * kRav * (1.0 + delta)) throw std::invalid_argument("loose_packing: cell < 2 r_max");
   Rng rng(seed);
   LoosePacking p;
   p.walls = make_walls(cols * cell, 0.0, rows * cell);
@@ -139,12 +141,12 @@ inline double wall_pressure(const System& s) {
   return 0.5 * (l.bottom + l.top) / s.walls.width;
 }
 
-// Both walls move towards the centre at `speed` [m/s] each until the wall pressure reaches
-// `target` [Pa] (or max_steps). Returns the number of steps taken.
-inline std::int64_t compress_until(System& s, double target, double speed, std::int64_t max_steps) {
+// Both walls move towards the centre at `speed` [m/s] each until the porosity falls to
+// `target` (or max_steps). Returns the number of steps taken.
+inline std::int64_t compress_to_porosity(System& s, double target, double speed, std::int64_t max_steps) {
   const double dy = speed * s.model.dt;
   std::int64_t k = 0;
-  for (; k < max_steps && wall_pressure(s) < target; ++k)
+  for (; k < max_steps && porosity(s) > target; ++k)
     advance(s, s.walls.y_bottom + dy, s.walls.y_top - dy);
   return k;
 }
