@@ -24,3 +24,8 @@ foreach(src IN LISTS gs_test_sources)
     target_link_libraries(${name} PRIVATE gs_engine)
   endif()
 endforeach()
+
+# The CLI tests run the simulator binary.
+if(TARGET test_cli)
+  add_dependencies(test_cli granular-sim)
+endif()

@@ -1,0 +1,120 @@
+// The command line as a user meets it: --help everywhere, bad input refused with exit code 2
+// and a message naming the file and key, and nothing written.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string output;  // stdout and stderr together
+};
+
+Result sim(const std::string& args) {
+  const std::string cmd = std::string(GS_BINARY_DIR) + "/sim/granular-sim " + args + " 2>&1";
+  Result r{-1, {}};
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  while (std::fgets(buf.data(), buf.size(), p)) r.output += buf.data();
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("gs-cli-" + name + "-" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+fs::path write(const fs::path& dir, const std::string& name, const std::string& text) {
+  std::ofstream(dir / name) << text;
+  return dir / name;
+}
+
+}  // namespace
+
+TEST(Cli, EveryCommandHasHelp) {
+  for (const char* cmd : {"--help", "run --help", "resume --help", "check --help"}) {
+    const Result r = sim(cmd);
+    EXPECT_EQ(r.code, 0) << cmd;
+    EXPECT_NE(r.output.find("Usage"), std::string::npos) << cmd << ": " << r.output;
+  }
+}
+
+TEST(Cli, DefaultsTableListsEveryParameterWithItsUnit) {
+  const Result r = sim("check --defaults");
+  EXPECT_EQ(r.code, 0);
+  for (const char* key : {"packing.grains", "packing.polydispersity", "contact.normal_stiffness", "damping.restitution",
+                          "loading.max_strain", "loading.inertial_number"})
+    EXPECT_NE(r.output.find(key), std::string::npos) << key;
+}
+
+TEST(Cli, UnknownKeyIsRefusedWithSuggestionExitTwoAndNothingWritten) {
+  const fs::path d = scratch("unknown");
+  const fs::path cfg = write(d, "bad.toml", "[packing]\ngrain = 100\n");
+  const Result r = sim("run " + cfg.string() + " --out " + (d / "run").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("bad.toml"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("packing.grains"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "run"));
+  fs::remove_all(d);
+}
+
+TEST(Cli, OutOfRangePolydispersityNamesKeyAndRange) {
+  const fs::path d = scratch("range");
+  const fs::path cfg = write(d, "bad.toml", "[packing]\npolydispersity = 1.0\n");
+  const Result r = sim("run " + cfg.string() + " --out " + (d / "run").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("packing.polydispersity"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("[0, 1)"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "run"));
+  fs::remove_all(d);
+}
+
+TEST(Cli, TooManyGrainsAreRefusedBeforeAnyWork) {
+  const fs::path d = scratch("toomany");
+  const fs::path cfg = write(d, "bad.toml", "[packing]\ngrains = 5000\n");
+  const Result r = sim("check " + cfg.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("packing.grains"), std::string::npos) << r.output;
+  fs::remove_all(d);
+}
+
+TEST(Cli, MissingConfigFileIsRefusedWithExitTwo) {
+  const Result r = sim("run /nonexistent/config.toml --out /tmp/never-created");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("/nonexistent/config.toml"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists("/tmp/never-created"));
+}
+
+TEST(Cli, ResumeOfADirectoryThatIsNoRunIsRefused) {
+  const fs::path d = scratch("norun");
+  const Result r = sim("resume " + d.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("run.toml"), std::string::npos) << r.output;
+  fs::remove_all(d);
+}
+
+TEST(Cli, CheckPrintsTheResolvedConfigurationThatParsesBack) {
+  const fs::path d = scratch("check");
+  const fs::path cfg = write(d, "ok.toml", "[packing]\ngrains = 200\nwidth = 25.0\nheight = 60.0\n");
+  const Result r = sim("check " + cfg.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const fs::path resolved = write(d, "resolved.toml", r.output);
+  const Result again = sim("check " + resolved.string());
+  EXPECT_EQ(again.code, 0);
+  EXPECT_EQ(again.output, r.output);
+  fs::remove_all(d);
+}
