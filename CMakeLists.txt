@@ -12,6 +12,7 @@ endif()
 option(GS_WITH_OPENMP   "Thread the engine with OpenMP (results are bit-identical for any thread count)" ON)
 option(GS_WITH_SUNDIALS "Build the SUNDIALS validation integrators (ARKODE, CVODE)" ON)
 option(GS_BUILD_TESTS   "Build the GoogleTest suite" ON)
+option(GS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 # Determinism: no fused multiply-add contraction and no fast-math anywhere in the physics,
 # so the same source gives the same bits whatever the optimiser decides (see docs/DETERMINISM.md).
@@ -45,4 +46,8 @@ if(GS_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+if(GS_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(benchmarks)
 endif()

@@ -6,6 +6,7 @@
 
 #include "gs/version.hpp"
 #include "sim/generate.hpp"
+#include "sim/measure.hpp"
 
 namespace gs {
 
@@ -65,8 +66,13 @@ ckpt::Checkpoint make_checkpoint(const System& s, const ProtocolState& p, const 
   contacts.columns = {{"i", widen(h.i)}, {"j", widen(h.j)}, {"spring", h.spring}, {"normal_force", h.fn},
                       {"tangential_force", h.ft}, {"overlap", h.overlap}, {"normal_x", h.nx}, {"normal_y", h.ny}};
   ckpt::Group walls;
+  // Forces the grains exert on the walls [N/m]: the opposite of the walls' forces on the grains
+  // (bottom wall: (-ft, fn) on a grain; top wall: (ft, -fn)).
+  const WallLoad load = wall_load(s);
   walls.attributes = {{"width", s.walls.width}, {"y_bottom", s.walls.y_bottom}, {"y_top", s.walls.y_top},
-                      {"v_bottom", s.walls.v_bottom}, {"v_top", s.walls.v_top}};
+                      {"v_bottom", s.walls.v_bottom}, {"v_top", s.walls.v_top},
+                      {"force_bottom_x", load.bottom_shear}, {"force_bottom_y", -load.bottom},
+                      {"force_top_x", -load.top_shear}, {"force_top_y", load.top}};
   ckpt::Group proto;
   proto.attributes = {{"phase", std::string(phase_name(p.phase))}, {"cycle", p.cycle}, {"phase_step", p.phase_step},
                       {"step", s.step}, {"time", s.time}, {"dt", s.model.dt}, {"friction", p.friction},
