@@ -47,10 +47,12 @@ const Start& prepared_packing() {
 // N steps with both walls moving in at 1 m/s: grains rearrange, contacts form and break, the
 // neighbour list is rebuilt.
 constexpr int kSteps = 4000;
-System run(const Start& st, const std::vector<test::Disk>& disks) {
+System run(const Start& st, const std::vector<test::Disk>& disks, int threads = 1, int steps = kSteps) {
   System s = test::build(st.model, disks, st.walls, 0.3);
+  set_threads(threads);
   const double dy = 1.0 * st.model.dt;
-  for (int k = 0; k < kSteps; ++k) advance(s, s.walls.y_bottom + dy, s.walls.y_top - dy);
+  for (int k = 0; k < steps; ++k) advance(s, s.walls.y_bottom + dy, s.walls.y_top - dy);
+  set_threads(1);
   return s;
 }
 
@@ -111,14 +113,11 @@ TEST(Relabel, ThreadCountChangesNotEvenTheBits) {
   // The other reordering the engine may do: splitting the loops over threads. Pair forces are
   // computed per pair and gathered per grain in list order (forces.cpp), so 1 and 2 threads
   // give identical bits (a no-op without OpenMP).
+  // 400 steps: any difference in a sum shows in the last bit at once; two OpenMP threads on
+  // a tiny system are slow when the cores are shared (~5 ms per step at load 2), so the run
+  // is kept short.
   const Start& st = prepared_packing();
-  const System one = run(st, st.disks);
-  set_threads(2);
-  System two = test::build(st.model, st.disks, st.walls, 0.3);  // build() resets to 1 thread
-  set_threads(2);
-  const double dy = 1.0 * st.model.dt;
-  for (int k = 0; k < kSteps; ++k) advance(two, two.walls.y_bottom + dy, two.walls.y_top - dy);
-  set_threads(1);
+  const System one = run(st, st.disks, 1, 400), two = run(st, st.disks, 2, 400);
   for (std::size_t k = 0; k < one.grains.size(); ++k) {
     EXPECT_EQ(one.grains.x[k], two.grains.x[k]);
     EXPECT_EQ(one.grains.y[k], two.grains.y[k]);
