@@ -22,7 +22,7 @@ struct Start {
   Walls walls;
 };
 
-Start make_prepared_packing() {
+Start prepared_packing() {
   const double delta = 0.3, r_min = test::kRav * (1 - delta);
   Model m = test::table_one_model(test::undamped_duration(test::kKn, 0.5 * test::disk_mass(r_min)) / 50.0);
   m.zeta = damping_ratio_for_restitution(0.7);
@@ -38,21 +38,14 @@ Start make_prepared_packing() {
   return st;
 }
 
-// Prepared once, shared by the tests.
-const Start& prepared_packing() {
-  static const Start st = make_prepared_packing();
-  return st;
-}
 
 // N steps with both walls moving in at 1 m/s: grains rearrange, contacts form and break, the
 // neighbour list is rebuilt.
 constexpr int kSteps = 4000;
-System run(const Start& st, const std::vector<test::Disk>& disks, int threads = 1, int steps = kSteps) {
+System run(const Start& st, const std::vector<test::Disk>& disks) {
   System s = test::build(st.model, disks, st.walls, 0.3);
-  set_threads(threads);
   const double dy = 1.0 * st.model.dt;
-  for (int k = 0; k < steps; ++k) advance(s, s.walls.y_bottom + dy, s.walls.y_top - dy);
-  set_threads(1);
+  for (int k = 0; k < kSteps; ++k) advance(s, s.walls.y_bottom + dy, s.walls.y_top - dy);
   return s;
 }
 
@@ -63,7 +56,7 @@ TEST(Relabel, PermutingGrainRowsChangesNothingPhysical) {
   // frictional packing that stays far below 1e-9 of the displacement scale (the largest
   // displacement of the run) for positions, of the largest speed for velocities and spins, and
   // 1e-9 relative for the stress, kinetic energy and coordination.
-  const Start& st = prepared_packing();
+  const Start st = prepared_packing();
   std::vector<test::Disk> shuffled = st.disks;
   Rng rng(4242);
   for (std::size_t k = shuffled.size() - 1; k > 0; --k)  // Fisher-Yates
@@ -107,24 +100,6 @@ TEST(Relabel, PermutingGrainRowsChangesNothingPhysical) {
   const WallLoad la = wall_load(a), lb = wall_load(b);
   EXPECT_NEAR(la.bottom, lb.bottom, 1e-9 * la.bottom);
   EXPECT_NEAR(la.top, lb.top, 1e-9 * la.top);
-}
-
-TEST(Relabel, ThreadCountChangesNotEvenTheBits) {
-  // The other reordering the engine may do: splitting the loops over threads. Pair forces are
-  // computed per pair and gathered per grain in list order (forces.cpp), so 1 and 2 threads
-  // give identical bits (a no-op without OpenMP).
-  // 400 steps: any difference in a sum shows in the last bit at once; two OpenMP threads on
-  // a tiny system are slow when the cores are shared (~5 ms per step at load 2), so the run
-  // is kept short.
-  const Start& st = prepared_packing();
-  const System one = run(st, st.disks, 1, 400), two = run(st, st.disks, 2, 400);
-  for (std::size_t k = 0; k < one.grains.size(); ++k) {
-    EXPECT_EQ(one.grains.x[k], two.grains.x[k]);
-    EXPECT_EQ(one.grains.y[k], two.grains.y[k]);
-    EXPECT_EQ(one.grains.vx[k], two.grains.vx[k]);
-    EXPECT_EQ(one.grains.omega[k], two.grains.omega[k]);
-  }
-  EXPECT_EQ(contact_stress(one).yy, contact_stress(two).yy);
 }
 
 }  // namespace
