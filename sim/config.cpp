@@ -249,10 +249,10 @@ constexpr Parameter kParameters[] = {
     integer(GS_KEY(loading, min_cycles), 1, 1'000'000, "1",
             "cycles at least before a limit cycle may be declared", "<= loading.max_cycles"),
     real(GS_KEY(loading, loop_tolerance), above(0), kUnbounded, "1",
-         "limit cycle when successive hysteresis loops differ by less than this (relative)"),
+         "limit cycle when successive loops differ by less than this: RMS of the sigma_yy difference on the strain grid / peak sigma_yy"),
 
-    real(GS_KEY(safety, max_overlap), above(0), at_most(1), "1",
-         "the run fails if an overlap exceeds this x the smaller radius of the pair"),
+    real(GS_KEY(safety, max_overlap), above(0), at_most(2), "1",
+         "the run fails if an overlap exceeds this x the smaller radius of the pair (2: one disk inside the other)"),
     integer(GS_KEY(safety, check_interval), 1, 1'000'000'000, "steps",
             "steps between the NaN, overlap and escape checks"),
 };

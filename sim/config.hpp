@@ -62,13 +62,15 @@ struct Config {
     double inertial_number = 1e-3;    // target I = rate * 2Rav * sqrt(rho / P_ref)
     double reference_pressure = 1e9;  // P_ref [Pa] at which the target I is met
     std::int64_t samples_per_branch = 100;
-    std::int64_t max_cycles = 20;
+    std::int64_t max_cycles = 30;
     std::int64_t min_cycles = 3;
-    double loop_tolerance = 0.01;     // limit cycle when successive loops differ by less
+    double loop_tolerance = 1e-3;     // limit cycle when successive loops differ by less
     bool operator==(const Loading&) const = default;
   } loading;
   struct Safety {
-    double max_overlap = 0.5;         // run fails if an overlap exceeds this x smaller radius
+    // The paper's granular-solid regime (eps_yy = 0.1 at k_n = 191 GPa) squeezes small grains
+    // between large ones to overlaps of half their radius; beyond one radius the law is void.
+    double max_overlap = 1.0;         // run fails if an overlap exceeds this x smaller radius
     std::int64_t check_interval = 1000;  // steps between NaN / overlap / escape checks
     bool operator==(const Safety&) const = default;
   } safety;

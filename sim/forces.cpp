@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "sim/contact_law.hpp"
+#include "sim/parallel.hpp"
 #include "sim/system.hpp"
 
 namespace gs {
@@ -89,22 +90,12 @@ void compute_forces(System& s) {
                   &wc.overlap_top})
     if (v->size() != n) v->assign(n, 0.0);
 
-#if defined(_OPENMP)
-#pragma omp parallel
-#endif
-  {
-#if defined(_OPENMP)
-#pragma omp for schedule(static)
-#endif
-    for (std::size_t p = 0; p < m; ++p) pair_force(s, p, law);
+  parallel_for(m, [&](std::size_t p) { pair_force(s, p, law); });
 
     const double yb = s.walls.y_bottom, yt = s.walls.y_top;
     const double vb = s.walls.v_bottom, vt = s.walls.v_top;
     const double H = s.walls.gap();
-#if defined(_OPENMP)
-#pragma omp for schedule(static)
-#endif
-    for (std::size_t k = 0; k < n; ++k) {
+    parallel_for(n, [&](std::size_t k) {
       double fx = 0.0, fy = 0.0, tq = 0.0;
       const double r = g.radius[k];
       for (std::int32_t q = pl.start[k]; q < pl.start[k + 1]; ++q) {
@@ -140,8 +131,7 @@ void compute_forces(System& s) {
       g.fx[k] = fx;
       g.fy[k] = fy;
       g.torque[k] = tq;
-    }
-  }
+    });
 }
 
 }  // namespace gs

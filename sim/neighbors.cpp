@@ -165,13 +165,10 @@ bool needs_rebuild(const System& s) {
   const std::size_t n = gr.size();
   if (s.x_ref.size() != n) return true;
   bool any = false;
-#if defined(_OPENMP)
-#pragma omp parallel for reduction(|| : any) schedule(static)
-#endif
-  for (std::size_t k = 0; k < n; ++k) {
+  for (std::size_t k = 0; k < n && !any; ++k) {
     const double dx = minimum_image(gr.x[k] - s.x_ref[k], W);
     const double dy = gr.y[k] - s.y_ref[k];
-    any = any || (dx * dx + dy * dy > limit);
+    any = dx * dx + dy * dy > limit;
   }
   return any;
 }

@@ -1,6 +1,8 @@
 // Grains set-up and the velocity-Verlet step.
 #include "sim/system.hpp"
 
+#include "sim/parallel.hpp"
+
 #include <cmath>
 #include <numbers>
 #if defined(_OPENMP)
@@ -41,10 +43,7 @@ void advance(System& s, double y_bottom_next, double y_top_next) {
   const std::size_t n = g.size();
 
   // Half kick with the forces at t, then drift to t + dt (x wrapped into [0, W)).
-#if defined(_OPENMP)
-#pragma omp parallel for schedule(static)
-#endif
-  for (std::size_t k = 0; k < n; ++k) {
+  parallel_for(n, [&](std::size_t k) {
     g.vx[k] += half * g.fx[k] / g.mass[k];
     g.vy[k] += half * g.fy[k] / g.mass[k];
     g.omega[k] += half * g.torque[k] / g.inertia[k];
@@ -53,7 +52,7 @@ void advance(System& s, double y_bottom_next, double y_top_next) {
     if (x >= W) x -= W;  // also catches -tiny + W rounding up to W
     g.x[k] = x;
     g.y[k] += dt * g.vy[k];
-  }
+  });
   s.walls.v_bottom = (y_bottom_next - s.walls.y_bottom) / dt;
   s.walls.v_top = (y_top_next - s.walls.y_top) / dt;
   s.walls.y_bottom = y_bottom_next;
@@ -63,14 +62,11 @@ void advance(System& s, double y_bottom_next, double y_top_next) {
   compute_forces(s);
 
   // Second half kick with the forces at t + dt.
-#if defined(_OPENMP)
-#pragma omp parallel for schedule(static)
-#endif
-  for (std::size_t k = 0; k < n; ++k) {
+  parallel_for(n, [&](std::size_t k) {
     g.vx[k] += half * g.fx[k] / g.mass[k];
     g.vy[k] += half * g.fy[k] / g.mass[k];
     g.omega[k] += half * g.torque[k] / g.inertia[k];
-  }
+  });
   ++s.step;
   s.time = static_cast<double>(s.step) * dt;
 }

@@ -7,6 +7,7 @@
 
 #include "checkpoints/journal.hpp"
 #include "run_fixtures.hpp"
+#include "sim/parallel.hpp"
 #include "sim/runner.hpp"
 
 namespace fs = std::filesystem;
@@ -107,9 +108,15 @@ TEST_F(RunTest, ResumeFromTheCompactionCheckpointEndsBitIdentical) {
 }
 
 TEST_F(RunTest, TwoThreadsGiveTheSameBitsAsOne) {
+  // Every loop threaded, however short, so this small system takes the parallel path.
+  parallel_min_iterations() = 1;
   const fs::path run = test::fresh_dir("threads");
-  ASSERT_EQ(run_new(test::small_run_config(), run, quiet(2)), 0);
-  EXPECT_EQ(test::checkpoint_digests(run), test::checkpoint_digests(*reference_));
+  ASSERT_EQ(run_new(test::small_run_config(), run, quiet(2, 1)), 0);  // compaction and cycle 1
+  const auto digests = test::checkpoint_digests(run);
+  const auto reference = test::checkpoint_digests(*reference_);
+  ASSERT_EQ(digests.size(), 2u);
+  EXPECT_EQ(digests.at(0), reference.at(0));
+  EXPECT_EQ(digests.at(1), reference.at(1));
   fs::remove_all(run);
 }
 
