@@ -75,7 +75,9 @@ class ProgressView {
     const double elapsed = std::chrono::duration<double>(now - start_).count();
     const double done_steps = static_cast<double>(p.step - start_step);
     std::string eta = "?";
-    if (p.cycle > 0 && done_steps > 0) {
+    if (p.cycle == 0 && p.fraction > 0.01) {
+      eta = format_duration(elapsed * (1.0 - p.fraction) / p.fraction) + " (" + phase_name(p.phase) + ")";
+    } else if (p.cycle > 0 && done_steps > 0) {
       // Remaining work up to max cycles (an upper bound: the limit cycle may come earlier).
       const double remaining_cycles = static_cast<double>(max_cycles_ - p.cycle) + (1.0 - p.fraction);
       eta = "<" + format_duration(remaining_cycles * steps_per_cycle_ * elapsed / done_steps);
