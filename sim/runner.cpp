@@ -73,10 +73,15 @@ class ProgressView {
     if (now - last_ < std::chrono::milliseconds(200)) return;
     last_ = now;
     const double elapsed = std::chrono::duration<double>(now - start_).count();
+    if (p.phase != phase_) {
+      phase_ = p.phase;
+      phase_start_ = now;
+    }
+    const double in_phase = std::chrono::duration<double>(now - phase_start_).count();
     const double done_steps = static_cast<double>(p.step - start_step);
     std::string eta = "?";
     if (p.cycle == 0 && p.fraction > 0.01) {
-      eta = format_duration(elapsed * (1.0 - p.fraction) / p.fraction) + " (" + phase_name(p.phase) + ")";
+      eta = format_duration(in_phase * (1.0 - p.fraction) / p.fraction) + " (" + phase_name(p.phase) + ")";
     } else if (p.cycle > 0 && done_steps > 0) {
       // Remaining work up to max cycles (an upper bound: the limit cycle may come earlier).
       const double remaining_cycles = static_cast<double>(max_cycles_ - p.cycle) + (1.0 - p.fraction);
@@ -102,7 +107,8 @@ class ProgressView {
   bool tty_, enabled_;
   std::int64_t max_cycles_;
   double steps_per_cycle_ = 0;
-  std::chrono::steady_clock::time_point start_, last_{};
+  std::chrono::steady_clock::time_point start_, last_{}, phase_start_{};
+  Phase phase_ = Phase::Finished;
 };
 
 double number(const ckpt::Event& e, const char* key) {
