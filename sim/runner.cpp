@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <iostream>
 #include <sstream>
 
@@ -48,6 +49,21 @@ std::string read_text(const fs::path& file) {
   std::ostringstream os;
   os << in.rdbuf();
   return os.str();
+}
+
+// Renames a rejected checkpoint (and its XDMF sidecar) to NAME.rejected[.N], free names only.
+fs::path set_aside(const fs::path& file) {
+  fs::path target;
+  for (int k = 0;; ++k) {
+    target = file.string() + ".rejected" + (k ? "." + std::to_string(k) : std::string());
+    if (!fs::exists(target)) break;
+  }
+  std::error_code ec;
+  fs::rename(file, target, ec);
+  fs::path xmf = file;
+  xmf.replace_extension(".xmf");
+  if (fs::exists(xmf)) fs::rename(xmf, target.string() + ".xmf", ec);
+  return target;
 }
 
 std::string format_duration(double seconds) {
@@ -149,11 +165,17 @@ class Driver {
         proto.state().rng_state = rng_state_;
         ckpt::Checkpoint c = make_checkpoint(s, proto.state(), proto.record(), info_);
         const auto t0 = std::chrono::steady_clock::now();
-        ckpt::write_atomic(c, file);
-        const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const ckpt::Checkpoint written = ckpt::read(file);  // digest as stored
-        ckpt::write_xdmf(written, file, fs::path(file).replace_extension(".xmf"));
-        const std::string digest = std::get<std::string>(written.root.at("state_digest"));
+        std::string digest;
+        double write_s = 0;
+        try {
+          ckpt::write_atomic(c, file);
+          write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          const ckpt::Checkpoint written = ckpt::read(file);  // what is on disk reads back and verifies
+          ckpt::write_xdmf(written, file, fs::path(file).replace_extension(".xmf"));
+          digest = std::get<std::string>(written.root.at("state_digest"));
+        } catch (const std::exception& err) {
+          return storage_failure(s, "cannot write checkpoint " + file.string() + ": " + err.what());
+        }
         ckpt::Event& main_event = boundary_event(r);
         main_event.with("checkpoint", "checkpoints/" + name).with("digest", digest)
             .with("write_seconds", write_s).with("bytes", static_cast<std::int64_t>(fs::file_size(file)));
@@ -192,6 +214,22 @@ class Driver {
   void set_rng_state(std::string s) { rng_state_ = std::move(s); }
 
  private:
+  // A checkpoint that cannot be written (disk full, read-only directory) ends the run with
+  // exit code 1; the previous checkpoint and the journal stay valid, so the run can resume.
+  int storage_failure(const System& s, const std::string& what) {
+    try {
+      ckpt::Event e = make_event("run_failed");
+      e.with("step", s.step).with("reason", what);
+      journal_.append(e);
+    } catch (const std::exception&) {
+      // The journal may sit on the same full disk: the message below still tells the user.
+    }
+    std::cerr << "granular-sim: run failed: " << what << "\n  the last good checkpoint is kept in "
+              << (dir_ / "checkpoints").string() << "; free space and run 'granular-sim resume " << dir_.string()
+              << "'\n";
+    return 1;
+  }
+
   // The event of a checkpoint boundary that names its checkpoint.
   static ckpt::Event& boundary_event(BoundaryReport& r) {
     for (auto& e : r.events)
@@ -293,7 +331,7 @@ int resume_run(const fs::path& run_dir, const RunOptions& opt) {
   Driver driver(cfg, run_dir, info, opt);
 
   // The newest checkpoint that reads, verifies and belongs to this run; skipped ones are
-  // journaled with the reason and left in place as evidence.
+  // journaled with the reason and kept (renamed) as evidence.
   std::vector<std::pair<std::int64_t, fs::path>> found;
   if (fs::is_directory(run_dir / "checkpoints"))
     for (const auto& entry : fs::directory_iterator(run_dir / "checkpoints")) {
@@ -305,31 +343,43 @@ int resume_run(const fs::path& run_dir, const RunOptions& opt) {
         found.emplace_back(k, entry.path());
     }
   std::sort(found.rbegin(), found.rend());
+  std::optional<Restored> restored;
+  fs::path from;
   for (const auto& [k, file] : found) {
     try {
       const ckpt::Checkpoint c = ckpt::read(file);
       const auto id = c.root.find("run_id");
-      if (id == c.root.end() || std::get<std::string>(id->second) != info.run_id)
+      const std::string* run_id = id == c.root.end() ? nullptr : std::get_if<std::string>(&id->second);
+      if (!run_id || *run_id != info.run_id)
         throw ckpt::CheckpointError(file.string(), "/run_id", "belongs to another run (run_id differs from run.toml's)");
-      Restored r = restore(c, cfg, file.string());
-      ckpt::Event e = make_event("run_resumed");
-      e.with("checkpoint", "checkpoints/" + file.filename().string()).with("cycle", r.protocol.cycle)
-          .with("step", r.system.step).with("threads", static_cast<std::int64_t>(threads()));
-      driver.journal().append(e);
-      if (r.protocol.phase == Phase::Finished) {
-        driver.view().line("run already finished (" + r.protocol.finish_reason + ") at cycle " + std::to_string(r.protocol.cycle));
-        return 0;
-      }
-      driver.view().line("resumed " + run_dir.string() + " from " + file.filename().string());
-      driver.set_rng_state(r.protocol.rng_state);
-      Protocol proto(cfg, r.protocol);
-      return driver.loop(r.system, proto);
+      restored = restore(c, cfg, file.string());
+      from = file;
+      break;
     } catch (const ckpt::CheckpointError& err) {
+      // Keep the evidence: the file is renamed, never overwritten by the cycle run again.
+      const fs::path kept = set_aside(file);
       ckpt::Event skip = make_event("checkpoint_skipped");
-      skip.with("checkpoint", "checkpoints/" + file.filename().string()).with("reason", std::string(err.what()));
+      skip.with("checkpoint", "checkpoints/" + file.filename().string()).with("reason", std::string(err.what()))
+          .with("kept_as", "checkpoints/" + kept.filename().string());
       driver.journal().append(skip);
-      std::cerr << "granular-sim: skipping " << file.string() << ": " << err.what() << "\n";
+      std::cerr << "granular-sim: skipping " << file.string() << ": " << err.what() << " (kept as "
+                << kept.filename().string() << ")\n";
     }
+  }
+  if (restored) {
+    Restored& r = *restored;
+    ckpt::Event e = make_event("run_resumed");
+    e.with("checkpoint", "checkpoints/" + from.filename().string()).with("cycle", r.protocol.cycle)
+        .with("step", r.system.step).with("threads", static_cast<std::int64_t>(threads()));
+    driver.journal().append(e);
+    if (r.protocol.phase == Phase::Finished) {
+      driver.view().line("run already finished (" + r.protocol.finish_reason + ") at cycle " + std::to_string(r.protocol.cycle));
+      return 0;
+    }
+    driver.view().line("resumed " + run_dir.string() + " from " + from.filename().string());
+    driver.set_rng_state(r.protocol.rng_state);
+    Protocol proto(cfg, r.protocol);
+    return driver.loop(r.system, proto);
   }
   // No usable checkpoint: the run died before compaction ended; start it again from the
   // configuration (generation is deterministic, so this is the same run).

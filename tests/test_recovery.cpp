@@ -1,0 +1,157 @@
+// Resume after damage: a checkpoint that is truncated, has a flipped byte, is missing, or
+// belongs to another run is detected, set aside as evidence (never overwritten), journaled,
+// and the run continues from the newest valid checkpoint to the same bits as an undamaged run.
+// A checkpoint write that fails ends the run with exit 1 and leaves it resumable.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "checkpoints/journal.hpp"
+#include "run_fixtures.hpp"
+#include "sim/runner.hpp"
+
+namespace fs = std::filesystem;
+using namespace gs;
+
+namespace {
+
+RunOptions quiet(std::int64_t stop_after = -1) {
+  RunOptions o;
+  o.progress = false;
+  o.stop_after_cycle = stop_after;
+  return o;
+}
+
+// The reference: the small run straight through. Damaged copies of a run stopped after
+// cycle 2 must end with the same digests.
+class Recovery : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    reference_ = new fs::path(test::fresh_dir("recovery-reference"));
+    ASSERT_EQ(run_new(test::small_run_config(), *reference_, quiet()), 0);
+    stopped_ = new fs::path(test::fresh_dir("recovery-stopped"));
+    ASSERT_EQ(run_new(test::small_run_config(), *stopped_, quiet(2)), 0);
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*reference_);
+    fs::remove_all(*stopped_);
+    delete reference_;
+    delete stopped_;
+  }
+  // A private copy of the stopped run to damage.
+  fs::path copy(const std::string& name) {
+    const fs::path d = test::fresh_dir(name);
+    fs::copy(*stopped_, d, fs::copy_options::recursive);
+    return d;
+  }
+  static std::vector<ckpt::Event> skipped(const fs::path& run) {
+    std::vector<ckpt::Event> out;
+    for (const auto& e : ckpt::read_journal(run / "journal.jsonl").events)
+      if (e.type == "checkpoint_skipped") out.push_back(e);
+    return out;
+  }
+  static fs::path* reference_;
+  static fs::path* stopped_;
+};
+fs::path* Recovery::reference_ = nullptr;
+fs::path* Recovery::stopped_ = nullptr;
+
+void truncate_half(const fs::path& f) { fs::resize_file(f, fs::file_size(f) / 2); }
+
+void flip_byte(const fs::path& f, std::uintmax_t at) {
+  std::fstream io(f, std::ios::in | std::ios::out | std::ios::binary);
+  io.seekg(static_cast<std::streamoff>(at));
+  char c;
+  io.get(c);
+  io.seekp(static_cast<std::streamoff>(at));
+  io.put(static_cast<char>(c ^ 0x10));
+}
+
+}  // namespace
+
+TEST_F(Recovery, TruncatedNewestCheckpointIsSetAsideAndTheRunEndsBitIdentical) {
+  const fs::path run = copy("truncated");
+  truncate_half(run / "checkpoints" / "cycle-0002.h5");
+  ASSERT_EQ(resume_run(run, quiet()), 0);
+  EXPECT_TRUE(fs::exists(run / "checkpoints" / "cycle-0002.h5.rejected"));
+  const auto s = skipped(run);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_NE(std::get<std::string>(*s[0].find("reason")).find("cycle-0002.h5"), std::string::npos);
+  EXPECT_EQ(test::checkpoint_digests(run), test::checkpoint_digests(*reference_));
+  fs::remove_all(run);
+}
+
+TEST_F(Recovery, FlippedByteInADatasetIsDetectedByTheDigest) {
+  const fs::path run = copy("flipped");
+  const fs::path f = run / "checkpoints" / "cycle-0002.h5";
+  // Flip a byte well inside the file: somewhere in the datasets' data (the file is mostly data).
+  flip_byte(f, fs::file_size(f) * 3 / 5);
+  ASSERT_EQ(resume_run(run, quiet()), 0);
+  const auto s = skipped(run);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_TRUE(fs::exists(run / "checkpoints" / "cycle-0002.h5.rejected"));
+  EXPECT_EQ(test::checkpoint_digests(run), test::checkpoint_digests(*reference_));
+  fs::remove_all(run);
+}
+
+TEST_F(Recovery, MissingNewestCheckpointFallsBackToThePreviousOne) {
+  const fs::path run = copy("missing");
+  fs::remove(run / "checkpoints" / "cycle-0002.h5");
+  ASSERT_EQ(resume_run(run, quiet()), 0);
+  EXPECT_EQ(test::checkpoint_digests(run), test::checkpoint_digests(*reference_));
+  fs::remove_all(run);
+}
+
+TEST_F(Recovery, CheckpointOfAForeignRunIsRefusedByItsRunId) {
+  // Another configuration's checkpoint dropped into this run as its newest file.
+  Config other = test::small_run_config();
+  other.packing.seed = 99;
+  const fs::path foreign = test::fresh_dir("foreign");
+  ASSERT_EQ(run_new(other, foreign, quiet(0)), 0);
+  const fs::path run = copy("with-foreign");
+  fs::copy_file(foreign / "checkpoints" / "cycle-0000.h5", run / "checkpoints" / "cycle-0003.h5");
+  ASSERT_EQ(resume_run(run, quiet()), 0);
+  const auto s = skipped(run);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_NE(std::get<std::string>(*s[0].find("reason")).find("another run"), std::string::npos);
+  // The foreign file is kept aside; the run's own cycle 3 is written normally.
+  EXPECT_TRUE(fs::exists(run / "checkpoints" / "cycle-0003.h5.rejected"));
+  EXPECT_EQ(test::checkpoint_digests(run), test::checkpoint_digests(*reference_));
+  fs::remove_all(run);
+  fs::remove_all(foreign);
+}
+
+TEST_F(Recovery, JournalWithACutLastLineStillResumes) {
+  const fs::path run = copy("cut-journal");
+  const fs::path j = run / "journal.jsonl";
+  fs::resize_file(j, fs::file_size(j) - 10);  // the last event loses its end and newline
+  ASSERT_EQ(resume_run(run, quiet()), 0);
+  const auto read = ckpt::read_journal(j);
+  EXPECT_FALSE(read.truncated_tail);
+  EXPECT_EQ(read.events.back().type, "run_finished");
+  EXPECT_EQ(test::checkpoint_digests(run), test::checkpoint_digests(*reference_));
+  fs::remove_all(run);
+}
+
+TEST_F(Recovery, AFailedCheckpointWriteEndsWithExitOneAndTheRunStaysResumable) {
+  const fs::path run = copy("readonly");
+  const fs::path dir = run / "checkpoints";
+  // A read-only checkpoint directory: the next checkpoint cannot be created. (Root ignores
+  // permission bits, so a file in the way of the temporary file makes the write fail too.)
+  fs::permissions(dir, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
+                           fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec);
+  fs::create_directory(dir / "cycle-0003.h5.tmp");
+  const auto before = test::checkpoint_digests(run);
+  EXPECT_EQ(resume_run(run, quiet()), 1);
+  const auto j = ckpt::read_journal(run / "journal.jsonl");
+  EXPECT_EQ(j.events.back().type, "run_failed");
+  EXPECT_NE(std::get<std::string>(*j.events.back().find("reason")).find("cycle-0003.h5"), std::string::npos);
+  EXPECT_EQ(test::checkpoint_digests(run), before);  // nothing lost, nothing half-written
+  fs::permissions(dir, fs::perms::owner_all, fs::perm_options::add);
+  fs::remove(dir / "cycle-0003.h5.tmp");
+  ASSERT_EQ(resume_run(run, quiet()), 0);
+  EXPECT_EQ(test::checkpoint_digests(run), test::checkpoint_digests(*reference_));
+  fs::remove_all(run);
+}
