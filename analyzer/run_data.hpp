@@ -52,6 +52,8 @@ struct RunParameters {
   std::int64_t grains = 0;
   double polydispersity = 0, mean_radius = 0, density = 0, friction = 0, max_strain = 0;
   double normal_stiffness = 0, tangential_stiffness = 0;
+  double loop_tolerance = 0;       // loading.loop_tolerance: the run's limit-cycle criterion
+  std::int64_t min_cycles = 0;     // loading.min_cycles
 };
 
 struct RunData {

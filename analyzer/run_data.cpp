@@ -1,0 +1,258 @@
+// load_run: a run directory read through the checkpoint contract (docs/CHECKPOINT.md) into
+// plain data. Every checkpoint is read whole and verified (format, version, digest) by
+// ckpt::read; this file adds what the analysis relies on: one run, contiguous cycles, the
+// /samples and /peak tables complete, of equal column lengths and with valid row indices.
+#include "analyzer/run_data.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <optional>
+#include <regex>
+#include <stdexcept>
+#include <system_error>
+
+#include <toml++/toml.h>
+
+#include "checkpoints/checkpoint.hpp"
+
+namespace gs::analysis {
+namespace {
+
+namespace fs = std::filesystem;
+using ckpt::CheckpointError;
+
+// An accessor on an in-memory Checkpoint throws without a file name; add it. The message
+// of such an error is "checkpoint: OBJECT: WHAT"; keep WHAT.
+[[noreturn]] void rethrow_with_file(const CheckpointError& e, const fs::path& file) {
+  std::string what = e.what();
+  const std::string prefix = "checkpoint: " + (e.object().empty() ? std::string() : e.object() + ": ");
+  if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
+  throw CheckpointError(file.string(), e.object(), what);
+}
+
+const ckpt::Attribute& root_attribute(const ckpt::Checkpoint& c, const std::string& name, const char* type) {
+  const auto it = c.root.find(name);
+  if (it == c.root.end())
+    throw CheckpointError("", "attribute /" + name, std::string("missing (expected a scalar ") + type + ")");
+  return it->second;
+}
+
+template <class T>
+const T& root_as(const ckpt::Checkpoint& c, const std::string& name, const char* type) {
+  const ckpt::Attribute& a = root_attribute(c, name, type);
+  if (const T* v = std::get_if<T>(&a)) return *v;
+  throw CheckpointError("", "attribute /" + name, std::string("expected scalar ") + type);
+}
+
+// Every column of a table has the table's length (the first column read sets it).
+class TableReader {
+ public:
+  TableReader(const ckpt::Checkpoint& c, std::string path) : g_(c.group(path)), where_("/" + path) {}
+
+  std::vector<double> doubles(const std::string& name) { return checked(g_.doubles(name, where_), name); }
+  std::vector<std::int64_t> integers(const std::string& name) { return checked(g_.integers(name, where_), name); }
+  double real(const std::string& name) const { return g_.real(name, where_); }
+  std::int64_t integer(const std::string& name) const { return g_.integer(name, where_); }
+  const std::string& where() const { return where_; }
+  std::size_t rows() const { return rows_ ? *rows_ : 0; }
+
+ private:
+  template <class V>
+  const V& checked(const V& v, const std::string& name) {
+    if (!rows_) rows_ = v.size();
+    if (v.size() != *rows_)
+      throw CheckpointError("", "dataset " + where_ + "/" + name,
+                            "length " + std::to_string(v.size()) + " differs from the table's " + std::to_string(*rows_));
+    return v;
+  }
+
+  const ckpt::Group& g_;
+  std::string where_;
+  std::optional<std::size_t> rows_;
+};
+
+Samples read_samples(const ckpt::Checkpoint& c) {
+  TableReader t(c, "samples");
+  Samples s;
+  s.eps_yy = t.doubles("eps_yy");
+  s.step = t.integers("step");
+  s.phase = t.integers("phase");
+  s.time = t.doubles("time");
+  s.sigma_xx = t.doubles("sigma_xx");
+  s.sigma_yy = t.doubles("sigma_yy");
+  s.sigma_xy = t.doubles("sigma_xy");
+  s.wall_force_bottom = t.doubles("wall_force_bottom");
+  s.wall_force_top = t.doubles("wall_force_top");
+  s.porosity = t.doubles("porosity");
+  s.coordination = t.doubles("coordination");
+  s.kinetic_energy = t.doubles("kinetic_energy");
+  return s;
+}
+
+void check_rows(const std::vector<std::int64_t>& index, std::size_t n, const std::string& dataset,
+                const char* into) {
+  for (std::size_t k = 0; k < index.size(); ++k)
+    if (index[k] < 0 || static_cast<std::size_t>(index[k]) >= n)
+      throw CheckpointError("", "dataset " + dataset,
+                            "row " + std::to_string(k) + ": index " + std::to_string(index[k]) + " outside " + into +
+                                " (" + std::to_string(n) + " rows)");
+}
+
+Peak read_peak(const ckpt::Checkpoint& c) {
+  Peak p;
+  const ckpt::Group& top = c.group("peak");
+  p.cycle = top.integer("cycle", "/peak");
+  p.step = top.integer("step", "/peak");
+  p.time = top.real("time", "/peak");
+  p.eps_yy = top.real("eps_yy", "/peak");
+  p.sigma_xx = top.real("sigma_xx", "/peak");
+  p.sigma_yy = top.real("sigma_yy", "/peak");
+  p.sigma_xy = top.real("sigma_xy", "/peak");
+  p.mean_radius = top.real("mean_radius", "/peak");
+  p.width = top.real("width", "/peak");
+  p.y_bottom = top.real("y_bottom", "/peak");
+  p.y_top = top.real("y_top", "/peak");
+
+  TableReader g(c, "peak/grains");
+  p.x = g.doubles("x");
+  p.id = g.integers("id");
+  p.y = g.doubles("y");
+  p.radius = g.doubles("radius");
+
+  TableReader k(c, "peak/contacts");
+  p.ci = k.integers("i");
+  p.cj = k.integers("j");
+  p.normal_force = k.doubles("normal_force");
+  p.tangential_force = k.doubles("tangential_force");
+  p.overlap = k.doubles("overlap");
+  p.branch_x = k.doubles("branch_x");
+  p.branch_y = k.doubles("branch_y");
+  p.normal_x = k.doubles("normal_x");
+  p.normal_y = k.doubles("normal_y");
+  check_rows(p.ci, p.grains(), "/peak/contacts/i", "/peak/grains");
+  check_rows(p.cj, p.grains(), "/peak/contacts/j", "/peak/grains");
+
+  TableReader w(c, "peak/wall_contacts");
+  p.wall_grain = w.integers("grain");
+  p.wall_side = w.integers("wall");
+  p.wall_normal_force = w.doubles("normal_force");
+  p.wall_tangential_force = w.doubles("tangential_force");
+  p.wall_overlap = w.doubles("overlap");
+  check_rows(p.wall_grain, p.grains(), "/peak/wall_contacts/grain", "/peak/grains");
+  check_rows(p.wall_side, 2, "/peak/wall_contacts/wall", "the two walls (0 bottom, 1 top)");
+  return p;
+}
+
+// The resolved configuration is complete (every default filled in), so a missing key means a
+// foreign or damaged text, not an old default.
+RunParameters read_parameters(const std::string& text) {
+  toml::table doc;
+  try {
+    doc = toml::parse(std::string_view(text), std::string_view("config"));
+  } catch (const toml::parse_error& e) {
+    throw CheckpointError("", "attribute /config", std::string("not valid TOML: ") + std::string(e.description()));
+  }
+  const auto real = [&](const char* key) {
+    const auto v = doc.at_path(key).value<double>();  // integers convert too
+    if (!v) throw CheckpointError("", "attribute /config", std::string("key ") + key + ": missing or not a number");
+    return *v;
+  };
+  const auto integer = [&](const char* key) {
+    const auto v = doc.at_path(key).value_exact<std::int64_t>();
+    if (!v) throw CheckpointError("", "attribute /config", std::string("key ") + key + ": missing or not an integer");
+    return *v;
+  };
+  RunParameters p;
+  p.grains = integer("packing.grains");
+  p.polydispersity = real("packing.polydispersity");
+  p.mean_radius = real("packing.mean_radius");
+  p.density = real("packing.density");
+  p.friction = real("contact.friction");
+  p.normal_stiffness = real("contact.normal_stiffness");
+  p.tangential_stiffness = real("contact.tangential_stiffness");
+  p.max_strain = real("loading.max_strain");
+  p.loop_tolerance = real("loading.loop_tolerance");
+  p.min_cycles = integer("loading.min_cycles");
+  return p;
+}
+
+struct Listed {
+  std::int64_t cycle;
+  fs::path file;
+};
+
+std::vector<Listed> list_checkpoints(const fs::path& run_dir) {
+  std::error_code ec;
+  if (!fs::exists(run_dir, ec))
+    throw std::invalid_argument("run directory " + run_dir.string() + ": does not exist");
+  if (!fs::is_directory(run_dir, ec))
+    throw std::invalid_argument("run directory " + run_dir.string() + ": not a directory");
+  const fs::path dir = run_dir / "checkpoints";
+  const std::string expected = " (a run directory holds checkpoints/cycle-NNNN.h5, docs/CHECKPOINT.md)";
+  if (!fs::is_directory(dir, ec))
+    throw std::invalid_argument("run directory " + run_dir.string() + ": not a run: no checkpoints/" + expected);
+  static const std::regex name(R"(cycle-([0-9]{4,})\.h5)");
+  std::vector<Listed> out;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    std::smatch m;
+    const std::string base = e.path().filename().string();
+    if (std::regex_match(base, m, name)) out.push_back({std::stoll(m[1].str()), e.path()});
+  }
+  if (ec) throw std::invalid_argument("run directory " + dir.string() + ": cannot list: " + ec.message());
+  if (out.empty())
+    throw std::invalid_argument("run directory " + run_dir.string() + ": not a run: no checkpoints/cycle-NNNN.h5" +
+                                expected);
+  std::sort(out.begin(), out.end(), [](const Listed& a, const Listed& b) { return a.cycle < b.cycle; });
+  return out;
+}
+
+}  // namespace
+
+RunData load_run(const std::filesystem::path& run_dir) {
+  const std::vector<Listed> listed = list_checkpoints(run_dir);
+  RunData run;
+  run.dir = run_dir;
+  for (std::size_t n = 0; n < listed.size(); ++n) {
+    const Listed& l = listed[n];
+    const ckpt::Checkpoint c = ckpt::read(l.file);  // names the file itself
+    try {
+      const std::int64_t cycle = root_as<std::int64_t>(c, "cycle", "int64");
+      if (cycle != l.cycle)
+        throw CheckpointError("", "attribute /cycle", "cycle " + std::to_string(cycle) + " does not match the file name");
+      const std::string& run_id = root_as<std::string>(c, "run_id", "string");
+      if (n == 0) {
+        if (cycle > 1)
+          throw CheckpointError("", "", "the run's first checkpoint is cycle " + std::to_string(cycle) +
+                                            " (expected cycle-0000.h5 or cycle-0001.h5)");
+        run.run_id = run_id;
+        run.config_toml = root_as<std::string>(c, "config", "string");
+        run.parameters = read_parameters(run.config_toml);
+      } else {
+        if (run_id != run.run_id)
+          throw CheckpointError("", "attribute /run_id",
+                                "foreign checkpoint: run_id " + run_id + " differs from " + run.run_id + " of " +
+                                    listed.front().file.filename().string());
+        if (cycle != listed[n - 1].cycle + 1) {
+          char missing[32];
+          std::snprintf(missing, sizeof missing, "cycle-%04lld.h5", static_cast<long long>(listed[n - 1].cycle + 1));
+          throw CheckpointError((l.file.parent_path() / missing).string(), "",
+                                "missing: the run's checkpoints jump from cycle " + std::to_string(listed[n - 1].cycle) +
+                                    " to " + std::to_string(cycle));
+        }
+      }
+      Cycle cy;
+      cy.cycle = cycle;
+      cy.file = l.file;
+      cy.samples = read_samples(c);
+      // Every cycle >= 1 keeps its maximum compression (/peak); cycle-0000 has none.
+      if (cycle >= 1) cy.peak = read_peak(c);
+      run.cycles.push_back(std::move(cy));
+    } catch (const CheckpointError& e) {
+      if (!e.file().empty()) throw;
+      rethrow_with_file(e, l.file);
+    }
+  }
+  return run;
+}
+
+}  // namespace gs::analysis
