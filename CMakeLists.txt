@@ -42,6 +42,7 @@ configure_file(sim/version.hpp.in ${CMAKE_BINARY_DIR}/generated/gs/version.hpp @
 
 add_subdirectory(checkpoints)
 add_subdirectory(sim)
+add_subdirectory(analyzer)
 if(GS_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

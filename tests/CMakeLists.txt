@@ -22,6 +22,9 @@ foreach(src IN LISTS gs_test_sources)
     target_link_libraries(${name} PRIVATE gs_checkpoints)
   elseif(name MATCHES "^test_config")
     target_link_libraries(${name} PRIVATE gs_config)
+  elseif(name MATCHES "^test_analy(sis|ze)_")
+    # The analyzer's tests link the analysis library only, never the engine.
+    target_link_libraries(${name} PRIVATE gs_analysis)
   else()
     target_link_libraries(${name} PRIVATE gs_engine)
   endif()
@@ -30,4 +33,8 @@ endforeach()
 # The CLI tests run the simulator binary.
 if(TARGET test_cli)
   add_dependencies(test_cli granular-sim)
+endif()
+# The analyzer's end-to-end test makes a run with the simulator, then analyses it.
+if(TARGET test_analyze_cli)
+  add_dependencies(test_analyze_cli granular-analyze granular-sim)
 endif()
