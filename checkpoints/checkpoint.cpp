@@ -4,6 +4,8 @@
 // fixed library-version bounds): equal content gives byte-identical files.
 #include "checkpoints/checkpoint.hpp"
 
+#include "checkpoints/fault.hpp"
+
 #include <fcntl.h>
 #include <hdf5.h>
 #include <unistd.h>
@@ -753,6 +755,7 @@ void write_atomic(Checkpoint c, const fs::path& path) {
   try {
     write_hdf5(c, tmp, site);
     fsync_path(tmp, O_RDONLY, site);
+    if (fault_point("checkpoint.tmp_written")) die();
     if (::rename(tmp.c_str(), path.c_str()) != 0)
       fail_errno(site, "cannot rename " + tmp.string() + " over it");
   } catch (...) {

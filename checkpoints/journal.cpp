@@ -3,6 +3,8 @@
 // are rare and each one must survive a crash that follows it.
 #include "checkpoints/journal.hpp"
 
+#include "checkpoints/fault.hpp"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -161,6 +163,11 @@ void append_durably(const fs::path& file, const std::string& bytes) {
     fail_errno(file, "cannot stat");
   }
   try {
+    if (fault_point("journal.half_line")) {  // a crash in the middle of the write
+      write_fully(fd, bytes.substr(0, bytes.size() / 2), file);
+      ::fsync(fd);
+      die();
+    }
     write_fully(fd, bytes, file);
     if (::fsync(fd) != 0) fail_errno(file, "cannot sync");
   } catch (...) {

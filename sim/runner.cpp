@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "checkpoints/checkpoint.hpp"
+#include "checkpoints/fault.hpp"
 #include "checkpoints/journal.hpp"
 #include "checkpoints/xdmf.hpp"
 #include "gs/version.hpp"
@@ -176,6 +177,7 @@ class Driver {
         } catch (const std::exception& err) {
           return storage_failure(s, "cannot write checkpoint " + file.string() + ": " + err.what());
         }
+        if (ckpt::fault_point("checkpoint.renamed")) ckpt::die();
         ckpt::Event& main_event = boundary_event(r);
         main_event.with("checkpoint", "checkpoints/" + name).with("digest", digest)
             .with("write_seconds", write_s).with("bytes", static_cast<std::int64_t>(fs::file_size(file)));
@@ -263,6 +265,31 @@ class Driver {
   ProgressView view_;
   std::string rng_state_;
 };
+
+// A crash between writing a checkpoint and journaling it leaves a checkpoint the journal does
+// not name. On resume the journal gets what it missed, marked as recovered: the checkpoint's
+// adoption and, for a finished run, its end.
+void complete_journal(ckpt::Journal& journal, const std::string& name, const fs::path& file, const Restored& r) {
+  bool named = false, finished = false;
+  for (const auto& e : ckpt::read_journal(journal.path()).events) {
+    const ckpt::EventValue* cp = e.find("checkpoint");
+    if ((e.type == "compaction_done" || e.type == "cycle_completed") && cp && *cp == ckpt::EventValue(name)) named = true;
+    if (e.type == "run_finished") finished = true;
+  }
+  if (!named) {
+    ckpt::Event a = make_event("checkpoint_adopted");
+    a.with("checkpoint", name).with("cycle", r.protocol.cycle).with("step", r.system.step)
+        .with("digest", std::get<std::string>(ckpt::read(file).root.at("state_digest")))
+        .with("note", std::string("written before a crash that lost its journal event"));
+    journal.append(a);
+  }
+  if (r.protocol.phase == Phase::Finished && !finished) {
+    ckpt::Event f = make_event("run_finished");
+    f.with("reason", r.protocol.finish_reason).with("cycles", r.protocol.cycle).with("step", r.system.step)
+        .with("checkpoint", name).with("recovered", true);
+    journal.append(f);
+  }
+}
 
 Packing initial_packing(const Config& cfg, Rng& rng, std::string& source) {
   const std::string& file = cfg.packing.file;
@@ -368,10 +395,12 @@ int resume_run(const fs::path& run_dir, const RunOptions& opt) {
   }
   if (restored) {
     Restored& r = *restored;
+    const std::string name = "checkpoints/" + from.filename().string();
     ckpt::Event e = make_event("run_resumed");
-    e.with("checkpoint", "checkpoints/" + from.filename().string()).with("cycle", r.protocol.cycle)
+    e.with("checkpoint", name).with("cycle", r.protocol.cycle)
         .with("step", r.system.step).with("threads", static_cast<std::int64_t>(threads()));
     driver.journal().append(e);
+    complete_journal(driver.journal(), name, from, r);
     if (r.protocol.phase == Phase::Finished) {
       driver.view().line("run already finished (" + r.protocol.finish_reason + ") at cycle " + std::to_string(r.protocol.cycle));
       return 0;

@@ -38,3 +38,11 @@ endif()
 if(TARGET test_analyze_cli)
   add_dependencies(test_analyze_cli granular-analyze granular-sim)
 endif()
+
+# Kill anywhere (a short soak; scripts/soak runs a long one).
+add_executable(kill_harness kill_harness.cpp)
+target_link_libraries(kill_harness PRIVATE gs_checkpoints)
+add_test(NAME KillAnywhere.ResumedAfterKillsEndsBitIdentical
+         COMMAND kill_harness --sim $<TARGET_FILE:granular-sim> --kills 6 --seed 1
+                 --workdir ${CMAKE_CURRENT_BINARY_DIR}/kill-work)
+set_tests_properties(KillAnywhere.ResumedAfterKillsEndsBitIdentical PROPERTIES TIMEOUT 600)
