@@ -21,8 +21,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include "analyzer/clusters.hpp"
+#include "analyzer/fabric.hpp"
 #include "analyzer/hysteresis.hpp"
 #include "analyzer/modulus.hpp"
+#include "analyzer/network.hpp"
+#include "analyzer/orientation.hpp"
 #include "analyzer/output.hpp"
 #include "analyzer/packing.hpp"
 #include "analyzer/report.hpp"
@@ -268,6 +272,12 @@ int main(int argc, char** argv) {
   mo.peak_strain_fraction = o.peak_window;
   add_modulus(run, *chosen, mo, report);
   add_packing(*chosen->peak, sample_porosity_at_peak(chosen->samples), report);
+  // Section IV at the same peak: force network by branch vector (IV.A), orientations and the
+  // fits of Eqs. (2)-(3) (IV.B), and beyond the paper the fabric and the sub-network clusters.
+  add_network(*chosen->peak, report);
+  add_orientation(*chosen->peak, report);
+  add_fabric(*chosen->peak, report);
+  add_clusters(*chosen->peak, report);
 
   try {
     StagedDirectory staged(o.out);
