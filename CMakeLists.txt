@@ -13,6 +13,14 @@ option(GS_WITH_OPENMP   "Thread the engine with OpenMP (results are bit-identica
 option(GS_WITH_SUNDIALS "Build the SUNDIALS validation integrators (ARKODE, CVODE)" ON)
 option(GS_BUILD_TESTS   "Build the GoogleTest suite" ON)
 option(GS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(GS_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+
+# Sanitizers for the test suite (scripts/sanitize): e.g. -DGS_SANITIZE=address,undefined
+set(GS_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for every target (empty: none)")
+if(GS_SANITIZE)
+  add_compile_options(-fsanitize=${GS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${GS_SANITIZE})
+endif()
 
 # Determinism: no fused multiply-add contraction and no fast-math anywhere in the physics,
 # so the same source gives the same bits whatever the optimiser decides (see docs/DETERMINISM.md).
@@ -51,4 +59,7 @@ endif()
 if(GS_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(benchmarks)
+endif()
+if(GS_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
