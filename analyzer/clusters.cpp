@@ -164,6 +164,34 @@ ClusterStats cluster_network(const Peak& peak, const std::vector<char>& edge) {
   return s;
 }
 
+ClusterNull shuffled_labels_null(const Peak& peak, const std::vector<char>& edge, int shuffles,
+                                 std::uint64_t seed) {
+  ClusterNull out;
+  out.shuffles = std::max(0, shuffles);
+  if (out.shuffles == 0) return out;
+  std::uint64_t state = seed;
+  auto next = [&state]() {   // splitmix64
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  };
+  std::vector<char> e = edge;
+  double s = 0, ss = 0, spans = 0;
+  for (int k = 0; k < out.shuffles; ++k) {
+    for (std::size_t i = e.size(); i > 1; --i) std::swap(e[i - 1], e[next() % i]);   // Fisher-Yates
+    const ClusterStats st = cluster_network(peak, e);
+    s += st.largest_fraction_network;
+    ss += st.largest_fraction_network * st.largest_fraction_network;
+    spans += st.spans_y;
+  }
+  const double n = out.shuffles;
+  out.largest_fraction_network_mean = s / n;
+  out.largest_fraction_network_std = n > 1 ? std::sqrt(std::max(0.0, (ss - s * s / n) / (n - 1))) : 0.0;
+  out.spans_y_probability = spans / n;
+  return out;
+}
+
 void add_clusters(const Peak& peak, Report& report) {
   const ContactClasses cls = classify_contacts(peak);
   const std::size_t nc = peak.contacts();
@@ -203,6 +231,14 @@ void add_clusters(const Peak& peak, Report& report) {
     report.scalar("clusters", n + "_largest_y_extent", st.largest_y_extent, "1",
                   "height of the largest cluster / box height" + w);
     if (s < 4) {
+      // The same count of class contacts on random contacts: is the class more clustered than chance?
+      const ClusterNull null = shuffled_labels_null(peak, edge[s]);
+      report.scalar("clusters", n + "_null_largest_fraction_network", null.largest_fraction_network_mean, "1",
+                    "largest cluster / network grains with the class labels shuffled over the contacts "
+                    "(mean of " + std::to_string(null.shuffles) + " shuffles; error = their std)" + w,
+                    null.largest_fraction_network_std);
+      report.scalar("clusters", n + "_null_spans_y_probability", null.spans_y_probability, "1",
+                    "fraction of those shuffles whose largest cluster spans in y" + w);
       const std::vector<std::int64_t> l = cluster_labels(peak, edge[s]);
       labels.add(n, "1", std::vector<double>(l.begin(), l.end()));
     }

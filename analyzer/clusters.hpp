@@ -35,7 +35,19 @@ std::vector<std::int64_t> cluster_labels(const Peak& peak, const std::vector<cha
 
 ClusterStats cluster_network(const Peak& peak, const std::vector<char>& edge);
 
-// Section "clusters": the stats above for "long", "short", "strong", "weak" networks.
+// Null model: the same number of class contacts, placed on randomly chosen contacts of the same
+// packing (labels shuffled by a Fisher-Yates shuffle driven by splitmix64, so the result is the
+// same on every platform). Says whether a class is more (or less) connected than random labels.
+struct ClusterNull {
+  int shuffles = 0;
+  double largest_fraction_network_mean = 0, largest_fraction_network_std = 0;
+  double spans_y_probability = 0;   // fraction of shuffles whose largest cluster spans in y
+};
+ClusterNull shuffled_labels_null(const Peak& peak, const std::vector<char>& edge, int shuffles = 32,
+                                 std::uint64_t seed = 0x5eed);
+
+// Section "clusters": the stats above for "long", "short", "strong", "weak" (and "all")
+// networks, with the shuffled-label null model beside each class.
 void add_clusters(const Peak& peak, Report& report);
 
 }  // namespace gs::analysis

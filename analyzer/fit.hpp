@@ -61,10 +61,11 @@ struct TangentialLawFit {
   bool converged = false, p_fixed = false;
 };
 
-// Fits Eq. (2) / Eq. (3) to (phi, y) points (bin centres and bin means). fixed_p > 0 holds p at
-// that value (the Rothenburg-Bathurst fit has p = 2); fixed_p <= 0 fits p too. Starts from
-// the exact linear p = 2 fit; the result is canonical: a >= 0, p > 0, phi in (-pi/p, pi/p]
-// (Eq. 2) or (-pi/(2p) ... ] reduced likewise for Eq. (3), see the section doc.
+// Fits Eq. (2) / Eq. (3) to (phi, y) points (bin centres and bin means; points with NaN y, e.g.
+// empty bins, are dropped). fixed_p > 0 holds p at that value (the Rothenburg-Bathurst fit has
+// p = 2); fixed_p <= 0 fits p too, from starts p0 = 2, 1.5, 2.5, 3 (smallest RSS wins). The other
+// start values come from the exact linear p = 2 harmonic fit. The result is canonical: a >= 0,
+// p > 0 and phi in (-pi/p, pi/p] (a < 0 is a > 0 with phi shifted by pi/p).
 NormalLawFit fit_normal_law(const std::vector<double>& phi, const std::vector<double>& y,
                             const std::vector<double>& w = {}, double fixed_p = 0);
 TangentialLawFit fit_tangential_law(const std::vector<double>& phi, const std::vector<double>& y,

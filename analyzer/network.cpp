@@ -59,25 +59,37 @@ NetworkSplit split_network(const std::vector<double>& fn, const std::vector<char
 }
 
 LengthBins fn_by_length(const std::vector<double>& length_over_2rav,
-                        const std::vector<double>& fn_over_mean, std::size_t bins) {
+                        const std::vector<double>& fn_over_mean, std::size_t bins, double edge) {
   LengthBins b;
   const std::size_t n = std::min(length_over_2rav.size(), fn_over_mean.size());
   if (n == 0 || bins == 0) return b;
   const auto [lo_it, hi_it] = std::minmax_element(length_over_2rav.begin(), length_over_2rav.begin() + n);
-  const double lo = *lo_it;
-  double hi = *hi_it;
-  if (!(hi > lo)) hi = lo + 1e-9 * std::max(1.0, std::abs(lo));   // all contacts of one length
-  const double width = (hi - lo) / static_cast<double>(bins);
-  std::vector<double> sl(bins, 0), sf(bins, 0), sff(bins, 0), cnt(bins, 0);
+  double lo = *lo_it;
+  const double hi = *hi_it;
+  double width = (hi - lo) / static_cast<double>(bins);
+  if (!(width > 0)) width = 1e-9 * std::max(1.0, std::abs(lo));   // all contacts of one length
+  std::size_t nb = bins;
+  double origin = lo, below = 0;   // bins are counted from `origin`, `below` of them left of it
+  if (std::isfinite(edge)) {
+    // Shift the edges so `edge` is one of them (no bin mixes long and short contacts).
+    below = std::max(0.0, std::ceil((edge - lo) / width - 1e-9));
+    origin = edge;
+    lo = edge - below * width;
+    nb = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil((hi - lo) / width - 1e-9)));
+  }
+  // Right-closed bins (lo + q w, lo + (q+1) w]: a contact at l = 2 Rav (short) stays left of the
+  // edge at 1 (measured from the edge itself, so no rounding moves it); the minimum goes into the
+  // first bin.
+  std::vector<double> sl(nb, 0), sf(nb, 0), sff(nb, 0), cnt(nb, 0);
   for (std::size_t k = 0; k < n; ++k) {
-    auto bin = static_cast<std::size_t>((length_over_2rav[k] - lo) / width);
-    bin = std::min(bin, bins - 1);   // the maximum falls on the last edge
+    const double u = std::ceil((length_over_2rav[k] - origin) / width) - 1 + below;
+    const auto bin = static_cast<std::size_t>(std::clamp(u, 0.0, static_cast<double>(nb - 1)));
     sl[bin] += length_over_2rav[k];
     sf[bin] += fn_over_mean[k];
     sff[bin] += fn_over_mean[k] * fn_over_mean[k];
     cnt[bin] += 1;
   }
-  for (std::size_t q = 0; q < bins; ++q) {
+  for (std::size_t q = 0; q < nb; ++q) {
     b.centre.push_back(lo + (static_cast<double>(q) + 0.5) * width);
     b.count.push_back(cnt[q]);
     if (cnt[q] == 0) {
@@ -177,7 +189,7 @@ void add_network(const Peak& peak, Report& report, const NetworkOptions& options
     tr[k] = ratio(peak.tangential_force[k], mean_fn);
     phi[k] = folded_angle(peak.normal_x[k], peak.normal_y[k]);
   }
-  const LengthBins lb = fn_by_length(lr, fr, options.length_bins);
+  const LengthBins lb = fn_by_length(lr, fr, options.length_bins, 1.0);
   Table t;
   t.description = "Fig. 3: mean normal force of contacts binned by branch vector length";
   t.add("l_over_2rav", "1", lb.centre);
@@ -219,6 +231,8 @@ void add_network(const Peak& peak, Report& report, const NetworkOptions& options
     is_strong[k] = c.is_strong[k];
     phi_deg[k] = phi[k] * 180.0 / 3.14159265358979323846;
   }
+  pc.add("i", "1", std::vector<double>(peak.ci.begin(), peak.ci.end()));
+  pc.add("j", "1", std::vector<double>(peak.cj.begin(), peak.cj.end()));
   pc.add("x_i", "m", xi);
   pc.add("y_i", "m", yi);
   pc.add("x_j", "m", xj);

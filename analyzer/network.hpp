@@ -4,6 +4,7 @@
 // <Fn>_l against l / 2Rav (Fig. 3); the per-contact arrays the network pictures (Fig. 4) need;
 // the force distributions P(Fn/<Fn>). Definitions: docs/ANALYSIS_SECTION4.md.
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "analyzer/report.hpp"
@@ -29,7 +30,9 @@ struct NetworkSplit {
 NetworkSplit split_network(const std::vector<double>& fn, const std::vector<char>& is_long,
                            const std::vector<char>& is_strong);
 
-// <Fn>_l / <Fn> in equal-width bins of l / 2Rav spanning [min, max] of the data (Fig. 3).
+// <Fn>_l / <Fn> in `bins` equal right-closed bins (a, b] of l / 2Rav spanning [min, max] of the
+// data (Fig. 3). A finite `edge` shifts the bins so that it is a bin edge (add_network uses 1,
+// l = 2 Rav, so no bin mixes long and short contacts; there may then be bins + 1 bins).
 // Empty bins are kept with count 0 and NaN means.
 struct LengthBins {
   std::vector<double> centre;        // bin centre of l / 2Rav
@@ -39,7 +42,8 @@ struct LengthBins {
   std::vector<double> count;         // contacts in the bin
 };
 LengthBins fn_by_length(const std::vector<double>& length_over_2rav,
-                        const std::vector<double>& fn_over_mean, std::size_t bins = 20);
+                        const std::vector<double>& fn_over_mean, std::size_t bins = 20,
+                        double edge = std::numeric_limits<double>::quiet_NaN());
 
 // Probability density of f = F / <Fn> on bins of width `bin_width` from 0 to the first bin edge
 // at or above max(f): sum(density) * bin_width = 1 (an empty input gives an empty table).

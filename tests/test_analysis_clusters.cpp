@@ -151,5 +151,26 @@ TEST(Clusters, ShortContactsInPocketsDoNotPercolateWhileLongOnesDo) {
   EXPECT_EQ(r.tables.at("clusters/labels").rows(), 8u);
 }
 
+TEST(Clusters, ShuffledLabelNullKeepsTheClassSizeAndIsReproducible) {
+  // A 10-grain wall-to-wall column whose 9 contacts are all in the class: any shuffle of an
+  // all-ones mask is the same mask, so the null equals the data (fraction 1, always spanning).
+  // With 3 of 9 contacts in the class the null is reproducible for a given seed.
+  Peak p = make_box();
+  p.y_top = 20;
+  for (int k = 0; k < 10; ++k) add_grain(p, 5, 1 + 2 * k, 1);
+  for (int k = 0; k < 9; ++k) add_contact(p, k + 1, k);
+  const ClusterNull all = shuffled_labels_null(p, all_edges(p), 16);
+  EXPECT_DOUBLE_EQ(all.largest_fraction_network_mean, 1.0);
+  EXPECT_DOUBLE_EQ(all.largest_fraction_network_std, 0.0);
+  EXPECT_DOUBLE_EQ(all.spans_y_probability, 1.0);
+  std::vector<char> some(9, 0);
+  some[0] = some[4] = some[8] = 1;
+  const ClusterNull a = shuffled_labels_null(p, some, 16, 7), b = shuffled_labels_null(p, some, 16, 7);
+  EXPECT_DOUBLE_EQ(a.largest_fraction_network_mean, b.largest_fraction_network_mean);
+  EXPECT_DOUBLE_EQ(a.spans_y_probability, 0.0);   // 3 of 9 links never join wall to wall
+  EXPECT_GE(a.largest_fraction_network_mean, 1.0 / 3);   // at least one pair of the <= 6 grains
+  EXPECT_LE(a.largest_fraction_network_mean, 1.0);
+}
+
 }  // namespace
 }  // namespace gs::analysis

@@ -126,8 +126,32 @@ TEST(Network, AffineMonodisperseLatticeHasLinearForceLengthLawVanishingAtTwoRav)
   EXPECT_NEAR(value(rep, "network", "fn_zero_length"), 1.0, 1e-9);
   EXPECT_NEAR(value(rep, "network", "fn_length_slope"), -2 * r * k / c.mean_normal_force, 1e-6);
   EXPECT_DOUBLE_EQ(value(rep, "network", "long_fraction"), 0.0);   // all contacts short, as in Fig. 3
+  // Aligned on l/2Rav = 1, every bin is left of it here: 20 bins, or 21 when shifted.
   const Table& t = rep.tables.at("network/fn_by_length");
-  EXPECT_EQ(t.rows(), 20u);
+  EXPECT_GE(t.rows(), 20u);
+  EXPECT_LE(t.rows(), 21u);
+  EXPECT_LE(t.columns[0].back() + 0.5 * (t.columns[0][1] - t.columns[0][0]), 1.0 + 1e-12);
+}
+
+TEST(Network, LengthBinsAlignedOnTwoRavNeverMixLongAndShort) {
+  // l/2Rav = 0.93 ... 1.07 in steps of 0.01 (15 contacts) in 4 bins aligned on 1: width 0.035,
+  // edges ... 0.93, 0.965, 1.0, 1.035, 1.07; the contact at exactly 1 (short) is in the bin that
+  // ends at 1 (right-closed bins), so the bins below 1 hold 8 contacts and those above 7.
+  std::vector<double> l, f;
+  for (int k = 0; k <= 14; ++k) {
+    l.push_back((93 + k) / 100.0);   // exact 1.0 at k = 7
+    f.push_back(1.0);
+  }
+  const LengthBins b = fn_by_length(l, f, 4, 1.0);
+  double below = 0, above = 0;
+  for (std::size_t q = 0; q < b.centre.size(); ++q) {
+    (b.centre[q] < 1 ? below : above) += b.count[q];
+    if (b.count[q] > 0) {
+      EXPECT_EQ(b.mean_length[q] > 1, b.centre[q] > 1);
+    }
+  }
+  EXPECT_DOUBLE_EQ(below, 8);
+  EXPECT_DOUBLE_EQ(above, 7);
 }
 
 TEST(Network, ForceDistributionIsANormalisedDensity) {
