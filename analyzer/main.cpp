@@ -189,22 +189,45 @@ void print_summary(const Report& r, const RunData& run, const Cycle& chosen, std
       << sci(get("packing", "porosity_sample").value, 4) << ")\n";
   out << "  xi_av = " << sci(get("packing", "xi_av").value) << " m = " << sci(get("packing", "xi_av_over_Rav").value)
       << " Rav\n";
-  // Section IV headlines, from whatever the network units put in the report.
-  for (const char* sec : {"network", "orientation", "fabric", "clusters"}) {
-    const auto it = r.scalars.find(sec);
-    if (it == r.scalars.end()) continue;
-    out << "  " << sec << ":";
-    int shown = 0;
-    for (const auto& [name, s] : it->second) {
-      if (shown++ == 6) {
-        out << " ...";
-        break;
-      }
-      out << " " << name << " = " << with_error(s);
-      if (!s.unit.empty() && s.unit != "1") out << " " << s.unit;
-      out << ";";
+  // Section IV headlines, from the scalars the network units put in the report (when present).
+  struct Headline {
+    const char* section;
+    const char* name;
+    const char* label;
+  };
+  static const Headline kHeadlines[][6] = {
+      {{"network", "long_fraction", "long contacts (l > 2Rav)"},
+       {"network", "long_load_fraction", "their share of the load"},
+       {"network", "long_among_strong", "long among strong"},
+       {"network", "mean_fn_long", "<Fn>_long/<Fn>"},
+       {"network", "mean_fn_short", "<Fn>_short/<Fn>"},
+       {nullptr, nullptr, nullptr}},
+      {{"orientation", "long_a_n", "a_n long"},
+       {"orientation", "short_a_n", "a_n short"},
+       {"orientation", "long_a_t", "a_t long"},
+       {"orientation", "short_a_t", "a_t short"},
+       {"fabric", "all_a_c", "fabric a_c"},
+       {nullptr, nullptr, nullptr}},
+      {{"clusters", "long_largest_fraction_network", "largest long cluster / long network"},
+       {"clusters", "long_spans_y", "spans y"},
+       {"clusters", "short_largest_fraction_network", "largest short cluster / short network"},
+       {"clusters", "short_spans_y", "spans y"},
+       {"clusters", "short_clusters", "short clusters"},
+       {nullptr, nullptr, nullptr}},
+  };
+  bool header = false;
+  for (const auto& line : kHeadlines) {
+    std::string text;
+    for (const Headline& h : line) {
+      if (!h.section) break;
+      const Scalar* s = find(r, h.section, h.name);
+      if (!s) continue;
+      text += (text.empty() ? "" : "; ") + std::string(h.label) + " " + with_error(*s);
     }
-    out << "\n";
+    if (text.empty()) continue;
+    if (!header) out << "  Section IV at the same peak:\n";
+    header = true;
+    out << "    " << text << "\n";
   }
 }
 

@@ -143,6 +143,7 @@ def plot_convergence(f, summary, out):
     axes[2].legend(fontsize=8)
     for ax in axes:
         ax.set_xlabel("cycle")
+        ax.set_xlim(c.min() - 0.5, c.max() + 0.5)
         ax.grid(alpha=0.3, which="both")
         ax.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(integer=True))
     fig.suptitle(f"Convergence to the limit cycle ({title_of(summary)})")
