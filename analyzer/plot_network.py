@@ -126,23 +126,26 @@ def _segments(c, width):
     """
     xj, yj = c["x_j"], c["y_j"]
     x2, y2 = xj + c["branch_x"], yj + c["branch_y"]
-    segs, idx = [], []
-    for k in range(len(xj)):
-        a = np.array([xj[k], yj[k]])
-        b = np.array([x2[k], y2[k]])
-        if 0.0 <= b[0] < width or width <= 0:
-            segs.append((a, b))
-            idx.append(k)
-            continue
-        # The segment leaves through x = 0 or x = width: cut there and shift the rest by -+width.
-        edge = width if b[0] >= width else 0.0
-        s = (edge - a[0]) / (b[0] - a[0])
-        m = a + s * (b - a)
-        shift = -width if edge == width else width
-        segs.append((a, m))
-        segs.append((np.array([m[0] + shift, m[1]]), np.array([b[0] + shift, b[1]])))
+    n = len(xj)
+    a = np.stack([xj, yj], axis=1)
+    b = np.stack([x2, y2], axis=1)
+    if width <= 0:
+        return np.stack([a, b], axis=1), np.arange(n)
+    out = (b[:, 0] < 0) | (b[:, 0] >= width)
+    inside = ~out
+    segs = [np.stack([a[inside], b[inside]], axis=1)]
+    idx = [np.flatnonzero(inside)]
+    if out.any():
+        # Cut where the segment leaves through x = 0 or x = width; the rest re-enters opposite.
+        ao, bo = a[out], b[out]
+        edge = np.where(bo[:, 0] >= width, width, 0.0)
+        s = (edge - ao[:, 0]) / (bo[:, 0] - ao[:, 0])
+        m = ao + s[:, None] * (bo - ao)
+        shift = np.where(edge == width, -width, width)[:, None] * np.array([1.0, 0.0])
+        segs += [np.stack([ao, m], axis=1), np.stack([m + shift, bo + shift], axis=1)]
+        k = np.flatnonzero(out)
         idx += [k, k]
-    return np.array(segs).reshape(-1, 2, 2), np.array(idx, dtype=int)
+    return np.concatenate(segs), np.concatenate(idx)
 
 
 def _draw_grains(ax, g, width):
