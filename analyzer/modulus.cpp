@@ -113,7 +113,9 @@ PeakTangent peak_tangent(const Samples& s, std::int64_t phase, double strain_fra
     if (s.phase[k] == phase) emax = std::max(emax, s.eps_yy[k]);
   std::vector<double> e, mean3, mean2;
   for (std::size_t k = 0; k < s.size(); ++k) {
-    if (s.phase[k] != phase || s.eps_yy[k] < (1.0 - strain_fraction) * emax) continue;
+    // The grid's strains carry round-off (eps_max may read 0.1000000000000001): a relative
+    // slack of 1e-9 keeps the sample that sits on the window's edge.
+    if (s.phase[k] != phase || s.eps_yy[k] < (1.0 - strain_fraction - 1e-9) * emax) continue;
     e.push_back(s.eps_yy[k]);
     mean3.push_back((s.sigma_yy[k] + 2.0 * s.sigma_xx[k]) / 3.0);  // Eq. (1): d/d eps of this
     mean2.push_back(0.5 * (s.sigma_xx[k] + s.sigma_yy[k]));       // 2D pressure

@@ -126,6 +126,10 @@ TEST(PeakTangent, OfStraightBranchesIsTheirSlope) {
   EXPECT_NEAR(unload.K, 3e10, 3e10 * 1e-9);
   EXPECT_NEAR(unload.K2D, 3.5e10, 3.5e10 * 1e-9);
   EXPECT_LT(load.K_error, 1.8e10 * 1e-9);
+  // The simulator's peak strain carries round-off (0.1000000000000001): the sample at
+  // eps = 0.095 still belongs to the window.
+  const Samples r = loop_samples(straight_loop(3e10, 1.2e10, 5e10, 2e10, 1e8), 100, 0.1000000000000001);
+  EXPECT_EQ(peak_tangent(r, kLoading, 0.05).points, 6u);
 }
 
 // add_modulus on a one-cycle run with straight branches: K_peak is the loading slope, the
