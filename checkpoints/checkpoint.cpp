@@ -276,6 +276,15 @@ class Handle {
   Closer closer_ = nullptr;
 };
 
+// HDF5 closes what is still open in an atexit handler. After a write that failed (disk full,
+// ulimit -f) the half-closed file left in its tables makes that handler crash (HDF5 1.10), so
+// the handler is turned off before the library initialises: every file we open we close
+// ourselves, and a failed one is abandoned, which the operating system cleans up.
+const bool kNoHdf5Atexit = [] {
+  H5dont_atexit();
+  return true;
+}();
+
 // HDF5 prints its error stack to stderr by default; we report through exceptions instead.
 // The previous handler is restored on exit so a host program's own HDF5 settings survive.
 class QuietHdf5 {

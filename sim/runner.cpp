@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -314,7 +315,12 @@ System start_system(const Config& cfg, Packing p) {
 
 }  // namespace
 
+// Past a file-size limit (ulimit -f) a write should fail with EFBIG and take the ordinary
+// failure path (exit 1, last checkpoint kept) instead of SIGXFSZ killing the process.
+void ignore_file_size_signal() { std::signal(SIGXFSZ, SIG_IGN); }
+
 int run_new(const Config& cfg, const fs::path& run_dir, const RunOptions& opt) {
+  ignore_file_size_signal();
   if (fs::exists(run_dir) && !(fs::is_directory(run_dir) && fs::is_empty(run_dir)))
     throw UsageError(run_dir.string() + ": exists and is not empty; choose a new --out or continue it with "
                      "'granular-sim resume " + run_dir.string() + "'");
@@ -350,6 +356,7 @@ int run_new(const Config& cfg, const fs::path& run_dir, const RunOptions& opt) {
 }
 
 int resume_run(const fs::path& run_dir, const RunOptions& opt) {
+  ignore_file_size_signal();
   const fs::path toml_file = run_dir / "run.toml";
   const std::string toml = read_text(toml_file);
   const Config cfg = parse_config(toml, toml_file.string());

@@ -118,3 +118,29 @@ TEST(Cli, CheckPrintsTheResolvedConfigurationThatParsesBack) {
   EXPECT_EQ(again.output, r.output);
   fs::remove_all(d);
 }
+
+TEST(Cli, AFileSizeLimitEndsTheRunWithExitOneAndKeepsItResumable) {
+  // ulimit -f 64 (64 KiB per file): the journal and run.toml fit, a checkpoint of 100 grains
+  // does not. The write fails, the run ends with exit 1, and without the limit it resumes.
+  const fs::path d = scratch("fsize");
+  const fs::path cfg = write(d, "small.toml",
+                             "[packing]\ngrains = 100\nwidth = 20.0\nheight = 40.0\n"
+                             "[compaction]\nwall_speed = 10.0\nrelax_max_time = 0.003\n"
+                             "[loading]\ninertial_number = 1e-2\nsamples_per_branch = 20\nmax_cycles = 2\nmin_cycles = 2\n");
+  const fs::path run = d / "run";
+  const std::string bin = std::string(GS_BINARY_DIR) + "/sim/granular-sim";
+  const std::string limited = "sh -c 'ulimit -f 64; exec " + bin + " run " + cfg.string() + " --out " + run.string() + " --quiet' 2>&1";
+  FILE* p = popen(limited.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = pclose(p);
+  ASSERT_TRUE(WIFEXITED(status)) << out;
+  EXPECT_EQ(WEXITSTATUS(status), 1) << out;
+  EXPECT_NE(out.find("cannot write checkpoint"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(run / "checkpoints" / "cycle-0000.h5"));
+  const Result again = sim("resume " + run.string() + " --quiet");
+  EXPECT_EQ(again.code, 0) << again.output;
+  EXPECT_TRUE(fs::exists(run / "checkpoints" / "cycle-0002.h5"));
+  fs::remove_all(d);
+}

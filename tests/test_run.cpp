@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <cmath>
 #include <fstream>
 
 #include "checkpoints/journal.hpp"
 #include "run_fixtures.hpp"
 #include "sim/parallel.hpp"
+#include "sim/protocol.hpp"
 #include "sim/runner.hpp"
 
 namespace fs = std::filesystem;
@@ -107,17 +109,49 @@ TEST_F(RunTest, ResumeFromTheCompactionCheckpointEndsBitIdentical) {
   fs::remove_all(run);
 }
 
-TEST_F(RunTest, TwoThreadsGiveTheSameBitsAsOne) {
-  // Every loop threaded, however short, so this small system takes the parallel path.
+TEST(RunThreads, TwoAndFourThreadsGiveTheSameBitsAsOne) {
+  // Every loop threaded, however short, so this small system takes the parallel path; four
+  // threads on two cores are oversubscribed, which must not matter either. 40 grains keep the
+  // three runs (compaction and one cycle each) short.
   parallel_min_iterations() = 1;
-  const fs::path run = test::fresh_dir("threads");
-  ASSERT_EQ(run_new(test::small_run_config(), run, quiet(2, 1)), 0);  // compaction and cycle 1
-  const auto digests = test::checkpoint_digests(run);
-  const auto reference = test::checkpoint_digests(*reference_);
-  ASSERT_EQ(digests.size(), 2u);
-  EXPECT_EQ(digests.at(0), reference.at(0));
-  EXPECT_EQ(digests.at(1), reference.at(1));
-  fs::remove_all(run);
+  const Config c = test::small_run_config(40);
+  std::map<std::int64_t, std::string> reference;
+  for (int threads : {1, 2, 4}) {
+    const fs::path run = test::fresh_dir("threads" + std::to_string(threads));
+    ASSERT_EQ(run_new(c, run, quiet(threads, 1)), 0);
+    const auto digests = test::checkpoint_digests(run);
+    ASSERT_EQ(digests.size(), 2u);
+    if (threads == 1) reference = digests;
+    EXPECT_EQ(digests, reference) << threads << " threads";
+    fs::remove_all(run);
+  }
+}
+
+TEST(RunFailure, NonFiniteStateIsDetectedWithinTheCheckInterval) {
+  // A NaN velocity (what an unstable step produces) must stop the protocol with a
+  // NumericalFailure at the first health check, not run on.
+  Config c = test::small_run_config();
+  c.safety.check_interval = 50;
+  Model m = make_model(c, 0.01);
+  Grains g;
+  g.resize(2);
+  g.id = {0, 1};
+  g.x = {0.1, 0.3};
+  g.y = {0.2, 0.2};
+  g.radius = {0.01, 0.01};
+  Walls w;
+  w.width = 0.4;
+  w.y_top = 0.8;
+  System s = make_system(m, g, w);
+  s.grains.vx[1] = std::nan("");
+  Protocol p(c, s);
+  try {
+    p.advance(s, nullptr);
+    ADD_FAILURE() << "a NaN state ran to a boundary";
+  } catch (const NumericalFailure& f) {
+    EXPECT_LE(f.step, 50);
+    EXPECT_NE(std::string(f.what()).find("non-finite"), std::string::npos) << f.what();
+  }
 }
 
 TEST_F(RunTest, ResumingAFinishedRunChangesNothing) {
