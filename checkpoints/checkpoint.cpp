@@ -320,6 +320,7 @@ std::string hdf5_reason() {
 // Everything below throws through these, so that each message carries the file name.
 struct Site {
   std::string file;  // as shown in messages
+  std::uintmax_t file_bytes = 0;  // a dataset claiming more data than this is damaged
 
   [[noreturn]] void fail(const std::string& object, const std::string& what) const {
     const std::string reason = hdf5_reason();
@@ -608,6 +609,7 @@ std::string read_string_attribute(hid_t attr, hid_t file_type, const std::string
   }
   // Fixed length (h5py's np.bytes_, many Fortran/C writers): strip the declared padding.
   const std::size_t size = H5Tget_size(file_type);
+  if (size > site.file_bytes) site.fail(label, "claims a string longer than the file");
   std::string s(size, '\0');
   Handle memory = site.own(H5Tcopy(file_type), H5Tclose, label, "cannot copy string type");
   if (size > 0) site.ok(H5Aread(attr, memory.get(), s.data()), label, "cannot read attribute");
@@ -675,6 +677,11 @@ Column read_column(hid_t dataset, const std::string& label, const Site& site) {
                          describe_type(type.get()));
   hsize_t n = 0;
   site.ok(H5Sget_simple_extent_dims(space.get(), &n, nullptr), label, "cannot read dimensions");
+  // Contiguous, uncompressed columns cannot hold more bytes than the file: a larger claim
+  // is damage, and believing it would allocate whatever the damaged header says.
+  if (n > site.file_bytes / 8)
+    site.fail(label, "claims " + std::to_string(n) + " values, more than the " + std::to_string(site.file_bytes) +
+                         "-byte file can hold");
   if (is_float64(type.get())) return read_values<double>(dataset, H5T_NATIVE_DOUBLE, n, label, site);
   return read_values<std::int64_t>(dataset, H5T_NATIVE_INT64, n, label, site);
 }
@@ -776,7 +783,8 @@ void write_atomic(Checkpoint c, const fs::path& path) {
 }
 
 Checkpoint read(const fs::path& path) {
-  const Site site{path.string()};
+  std::error_code size_error;
+  const Site site{path.string(), fs::file_size(path, size_error)};
   const QuietHdf5 quiet;
   check_readable(path, site);
   Handle f = site.own(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "",
