@@ -2,6 +2,12 @@
 // in one fixed order: (1) each pair computes its own force (pure, parallel over pairs);
 // (2) each grain gathers its pairs in list order, then its wall contact, then the background
 // drag (parallel over grains). Any thread count gives the same bits.
+//
+// Two spring policies share every line of kinematics and the one law of contact_law.hpp:
+// Verlet's incremental update (s += vt dt, Coulomb reset; compute_forces), and the held
+// springs of the ODE integrators, which evaluate the law at the state's springs and return
+// their rates instead (compute_forces_and_spring_rates). The policy is a template parameter,
+// so the Verlet loop has no extra branch.
 #include <cmath>
 
 #include "sim/contact_law.hpp"
@@ -18,8 +24,12 @@ inline double minimum_image(double dx, double width) {
   return dx;
 }
 
-// Phase 1: the force of pair p on its grain i, from the law in contact_law.hpp.
-inline void pair_force(System& s, std::size_t p, const LinearLaw& law) {
+enum class Springs { Increment, Held };
+
+// Phase 1: the force of pair p on its grain i, from the law in contact_law.hpp. Held: the
+// spring is the ODE state's; its rate goes to r (Track pairs are finished in phase 3).
+template <Springs kSprings>
+inline void pair_force(System& s, std::size_t p, const LinearLaw& law, SpringRates* r) {
   const Grains& g = s.grains;
   PairList& pl = s.pairs;
   const std::int32_t a = pl.i[p], b = pl.j[p];
@@ -31,6 +41,10 @@ inline void pair_force(System& s, std::size_t p, const LinearLaw& law) {
     pl.spring[p] = 0.0;
     pl.fn[p] = pl.ft[p] = pl.fx[p] = pl.fy[p] = 0.0;
     pl.overlap[p] = rsum - std::sqrt(d2);
+    if constexpr (kSprings == Springs::Held) {
+      r->pair[p] = 0.0;
+      r->pair_mode[p] = static_cast<std::uint8_t>(SpringMode::Stick);
+    }
     return;
   }
   const double d = std::sqrt(d2);
@@ -41,8 +55,15 @@ inline void pair_force(System& s, std::size_t p, const LinearLaw& law) {
   const double rvx = g.vx[a] - g.vx[b] - spin * tx;
   const double rvy = g.vy[a] - g.vy[b] - spin * ty;
   const ContactKinematics k{rsum - d, rvx * nx + rvy * ny, rvx * tx + rvy * ty};
-  const ContactForce f =
-      linear_spring_dashpot(k, law, {pl.gamma_n[p], pl.gamma_t[p]}, s.model.dt, pl.spring[p]);
+  const PairDashpots dash{pl.gamma_n[p], pl.gamma_t[p]};
+  ContactForce f;
+  if constexpr (kSprings == Springs::Increment) {
+    f = linear_spring_dashpot(k, law, dash, s.model.dt, pl.spring[p]);
+  } else {
+    f = contact_force(k, law, dash, pl.spring[p]);
+    r->pair[p] = k.vt;  // Track pairs: replaced in phase 3
+    r->pair_mode[p] = static_cast<std::uint8_t>(spring_mode(f, law, pl.spring[p]));
+  }
   pl.fn[p] = f.fn;
   pl.ft[p] = f.ft;
   pl.nx[p] = nx;
@@ -54,10 +75,15 @@ inline void pair_force(System& s, std::size_t p, const LinearLaw& law) {
 
 // A grain against a flat wall moving with velocity (0, vw). n = (0, side): +1 for the bottom
 // wall (pushing up), -1 for the top. Same law, with the wall as an infinite mass.
+// Held: vt, vn and the dashpots for the spring rate, which is vt unless the spring tracks the
+// Coulomb limit; then it needs dfn/dt, known once the grain's acceleration is (forces()).
 struct WallResult {
   double fn, ft, overlap, fx, fy, torque;
+  double vt = 0.0, vn = 0.0, gamma_n = 0.0, gamma_t = 0.0;
+  SpringMode mode = SpringMode::Stick;
 };
 
+template <Springs kSprings>
 inline WallResult wall_force(const System& s, std::size_t k, double gap, double vw, double side,
                              double& spring, const LinearLaw& law) {
   const Grains& g = s.grains;
@@ -73,13 +99,18 @@ inline WallResult wall_force(const System& s, std::size_t k, double gap, double 
   const double rvy = g.vy[k] - vw;
   const double crit = 2.0 * md.zeta * std::sqrt(md.kn * g.mass[k]);  // m_eff = m (wall: infinite)
   const PairDashpots d{md.gamma_n0 + crit, md.gamma_t0 + md.tfrac * crit};
-  const ContactForce f = linear_spring_dashpot({overlap, rvy * ny, rvx * tx}, law, d, md.dt, spring);
-  return {f.fn, f.ft, overlap, f.ft * tx, f.fn * ny, -r * f.ft};
+  const ContactKinematics kin{overlap, rvy * ny, rvx * tx};
+  if constexpr (kSprings == Springs::Increment) {
+    const ContactForce f = linear_spring_dashpot(kin, law, d, md.dt, spring);
+    return {f.fn, f.ft, overlap, f.ft * tx, f.fn * ny, -r * f.ft};
+  } else {
+    const ContactForce f = contact_force(kin, law, d, spring);
+    return {f.fn, f.ft, overlap, f.ft * tx, f.fn * ny, -r * f.ft, kin.vt, kin.vn, d.gamma_n, d.gamma_t, spring_mode(f, law, spring)};
+  }
 }
 
-}  // namespace
-
-void compute_forces(System& s) {
+template <Springs kSprings>
+void forces(System& s, SpringRates* rates) {
   Grains& g = s.grains;
   PairList& pl = s.pairs;
   WallContacts& wc = s.wall;
@@ -89,8 +120,16 @@ void compute_forces(System& s) {
   for (auto* v : {&wc.fn_bottom, &wc.ft_bottom, &wc.overlap_bottom, &wc.fn_top, &wc.ft_top,
                   &wc.overlap_top})
     if (v->size() != n) v->assign(n, 0.0);
+  if constexpr (kSprings == Springs::Held) {
+    rates->pair.resize(m);
+    rates->pair_mode.resize(m);
+    rates->bottom.resize(n);
+    rates->top.resize(n);
+    rates->bottom_mode.resize(n);
+    rates->top_mode.resize(n);
+  }
 
-  parallel_for(m, [&](std::size_t p) { pair_force(s, p, law); });
+  parallel_for(m, [&](std::size_t p) { pair_force<kSprings>(s, p, law, rates); });
 
     const double yb = s.walls.y_bottom, yt = s.walls.y_top;
     const double vb = s.walls.v_bottom, vt = s.walls.v_top;
@@ -110,8 +149,8 @@ void compute_forces(System& s) {
         }
         tq -= r * pl.ft[p];  // torque -r ft on both grains of the pair
       }
-      const WallResult bot = wall_force(s, k, g.y[k] - yb, vb, +1.0, g.wall_spring_bottom[k], law);
-      const WallResult top = wall_force(s, k, yt - g.y[k], vt, -1.0, g.wall_spring_top[k], law);
+      const WallResult bot = wall_force<kSprings>(s, k, g.y[k] - yb, vb, +1.0, g.wall_spring_bottom[k], law);
+      const WallResult top = wall_force<kSprings>(s, k, yt - g.y[k], vt, -1.0, g.wall_spring_top[k], law);
       wc.fn_bottom[k] = bot.fn;
       wc.ft_bottom[k] = bot.ft;
       wc.overlap_bottom[k] = bot.overlap;
@@ -131,7 +170,49 @@ void compute_forces(System& s) {
       g.fx[k] = fx;
       g.fy[k] = fy;
       g.torque[k] = tq;
+      if constexpr (kSprings == Springs::Held) {
+        // Wall springs that track the Coulomb limit: n = (0, side), the wall moves at constant
+        // velocity, so dvn/dt = a_y side and dfn/dt = -kn vn - gamma_n a_y side (fn > 0).
+        const double ay = fy / g.mass[k];
+        const auto rate = [&](const WallResult& w, double side) {
+          if (w.mode != SpringMode::Track) return w.vt;
+          const double fn_rate = w.fn > 0.0 ? -md.kn * w.vn - w.gamma_n * ay * side : 0.0;
+          return tracking_spring_rate({w.fn, w.ft, true}, law, w.gamma_t, w.vt, fn_rate);
+        };
+        rates->bottom[k] = rate(bot, +1.0);
+        rates->top[k] = rate(top, -1.0);
+        rates->bottom_mode[k] = static_cast<std::uint8_t>(bot.mode);
+        rates->top_mode[k] = static_cast<std::uint8_t>(top.mode);
+      }
     });
+
+  if constexpr (kSprings == Springs::Held) {
+    // Phase 3: pair springs that track the Coulomb limit, from the normal-force rate
+    // dfn/dt = kn dxi/dt - gamma_n dvn/dt (fn > 0), with dxi/dt = -vn and, for n = (x_i - x_j)/d,
+    // dvn/dt = a_rel . n + v_rel . dn/dt = a_rel . n + (v_rel . t)^2 / d.
+    parallel_for(m, [&](std::size_t p) {
+      if (rates->pair_mode[p] != static_cast<std::uint8_t>(SpringMode::Track)) return;
+      double fn_rate = 0.0;
+      if (pl.fn[p] > 0.0) {
+        const std::int32_t a = pl.i[p], b = pl.j[p];
+        const double nx = pl.nx[p], ny = pl.ny[p], tx = -ny, ty = nx;
+        const double d = g.radius[a] + g.radius[b] - pl.overlap[p];
+        const double dvx = g.vx[a] - g.vx[b], dvy = g.vy[a] - g.vy[b];
+        const double dax = g.fx[a] / g.mass[a] - g.fx[b] / g.mass[b];
+        const double day = g.fy[a] / g.mass[a] - g.fy[b] / g.mass[b];
+        const double vn = dvx * nx + dvy * ny, vtc = dvx * tx + dvy * ty;
+        const double dvn = dax * nx + day * ny + vtc * vtc / d;
+        fn_rate = -md.kn * vn - pl.gamma_n[p] * dvn;
+      }
+      rates->pair[p] = tracking_spring_rate({pl.fn[p], pl.ft[p], true}, law, pl.gamma_t[p], rates->pair[p], fn_rate);
+    });
+  }
 }
+
+}  // namespace
+
+void compute_forces(System& s) { forces<Springs::Increment>(s, nullptr); }
+
+void compute_forces_and_spring_rates(System& s, SpringRates& r) { forces<Springs::Held>(s, &r); }
 
 }  // namespace gs

@@ -58,7 +58,20 @@ void build_neighbors(System& s);
 bool needs_rebuild(const System& s);
 
 // Contact forces, wall forces and background damping at the current positions and velocities.
+// Velocity Verlet's form: each tangential spring first advances by vt dt (contact_law.hpp).
 void compute_forces(System& s);
+
+// The right-hand side of the tangential springs for the ODE integrators: ds/dt of every listed
+// pair and of each grain's wall contacts [m/s], in the rate form of contact_law.hpp.
+struct SpringRates {
+  std::vector<double> pair;            // by pair of s.pairs
+  std::vector<double> bottom, top;     // by grain
+  // The SpringMode (contact_law.hpp) of each contact: Stick, Load or Track.
+  std::vector<std::uint8_t> pair_mode, bottom_mode, top_mode;
+};
+// The same forces as compute_forces with the springs held at their current values (the law
+// evaluated at the state, nothing updated but the per-contact results), and their rates.
+void compute_forces_and_spring_rates(System& s, SpringRates& r);
 
 // One velocity-Verlet step. The walls move to the given positions at the end of the step
 // (prescribed motion, no accumulation error). Velocities used by the dashpots are the
