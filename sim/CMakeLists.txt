@@ -2,6 +2,10 @@
 add_library(gs_config STATIC config.cpp)
 target_include_directories(gs_config PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(gs_config PUBLIC tomlplusplus::tomlplusplus cereal::cereal)
+if(GS_WITH_SUNDIALS)
+  # Lets the configuration refuse integrator.method = "arkode" / "cvode" in a build without them.
+  target_compile_definitions(gs_config PUBLIC GS_HAVE_SUNDIALS)
+endif()
 
 # The engine: state, contact law, neighbours, forces, integrator, measures, protocol, and the
 # mapping to the checkpoint contract. Used by every binary.

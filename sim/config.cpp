@@ -97,7 +97,7 @@ struct EnumKind {
 };
 
 using Kind = std::variant<IntegerKind<std::int64_t>, IntegerKind<std::uint64_t>, RealKind,
-                          StringKind, EnumKind<DampingMode>>;
+                          StringKind, EnumKind<DampingMode>, EnumKind<IntegratorMethod>>;
 
 struct Parameter {
   std::string_view key;
@@ -150,6 +150,12 @@ constexpr EnumName<DampingMode> kDampingModes[] = {
 // maps restitution to an underdamped damping ratio, so lower values are refused here.
 constexpr double kMinRestitution = 0.14;
 
+constexpr EnumName<IntegratorMethod> kIntegratorMethods[] = {
+    {"verlet", IntegratorMethod::Verlet},
+    {"arkode", IntegratorMethod::Arkode},
+    {"cvode", IntegratorMethod::Cvode},
+};
+
 struct Section {
   std::string_view name;
   std::string_view about;
@@ -164,6 +170,12 @@ constexpr Section kSections[] = {
      "Dissipation. Table I's coefficient is negligible against critical damping, so the default "
      "prescribes a normal restitution instead; mode \"coefficient\" keeps the paper's value."},
     {"time", "The fixed time step of the velocity Verlet integrator."},
+    {"integrator",
+     "What advances the system by one time step: velocity Verlet (the production default), or a "
+     "SUNDIALS adaptive, error-controlled stepper advancing the same system as its reference "
+     "(docs/INTEGRATORS.md). With a SUNDIALS stepper the time step above is the output "
+     "interval, at which the protocol moves the walls, samples and checks; the stepper "
+     "chooses its own internal steps."},
     {"neighbors", "Neighbour search: a cell list feeding a Verlet list with a skin."},
     {"compaction",
      "Phase 1 (Sec. II): frictionless grains, both walls move towards the centre until the "
@@ -221,6 +233,20 @@ constexpr Parameter kParameters[] = {
          "time step dt / t_c, t_c = contact duration of the two smallest grains"),
     real(GS_KEY(time, step), at_least(0), kUnbounded, "s",
          "explicit time step dt; 0 = time.step_fraction x t_c", "<= 0.1 t_c when > 0"),
+
+    choice(GS_KEY(integrator, method),
+           std::span<const EnumName<IntegratorMethod>>(kIntegratorMethods), "-",
+           "\"verlet\": velocity Verlet at time.step; \"arkode\": ARKODE ERKStep (explicit "
+           "Runge-Kutta, Dormand-Prince 5(4)); \"cvode\": CVODE Adams-Moulton",
+           "arkode and cvode need a build with SUNDIALS"),
+    real(GS_KEY(integrator, relative_tolerance), above(0), below(1), "1",
+         "SUNDIALS steppers: relative tolerance of the local error test"),
+    real(GS_KEY(integrator, absolute_tolerance), above(0), kUnbounded, "1",
+         "SUNDIALS steppers: absolute tolerance, in units of Rav (displacements, springs), "
+         "Rav/t_c (velocities) and 1/t_c (spins)"),
+    real(GS_KEY(integrator, max_step_fraction), above(0), at_most(1), "1",
+         "SUNDIALS steppers: largest internal step / t_c, so that no collision fits between "
+         "two force evaluations"),
 
     real(GS_KEY(neighbors, skin), above(0), at_most(2), "Rav",
          "Verlet skin: pairs closer than r_i + r_j + skin are listed"),
@@ -692,6 +718,14 @@ void check_time_step(const Config& c, const std::string& file) {
                     "lower time.step or set it to 0 to use time.step_fraction");
 }
 
+void check_integrator(const Config& c, const std::string& file) {
+  if (c.integrator.method == IntegratorMethod::Verlet || sundials_available()) return;
+  throw ConfigError(file + ": integrator.method = \"" + integrator_name(c.integrator.method) +
+                    "\" needs the SUNDIALS integrators, which this build does not have "
+                    "(configured with GS_WITH_SUNDIALS=OFF or SUNDIALS not found); install "
+                    "libsundials-dev and rebuild, or use integrator.method = \"verlet\"");
+}
+
 void check_cycles(const Config& c, const std::string& file) {
   if (c.loading.min_cycles <= c.loading.max_cycles) return;
   throw ConfigError(file + ": loading.min_cycles = " + std::to_string(c.loading.min_cycles) +
@@ -702,6 +736,7 @@ void check_across_keys(const Config& c, const std::string& file) {
   check_grains_fit(c, file);
   check_periodic_width(c, file);
   check_time_step(c, file);
+  check_integrator(c, file);
   check_cycles(c, file);
 }
 
@@ -782,6 +817,8 @@ constexpr std::string_view kMarkdownChecks =
     "`t_c = pi sqrt(m_eff / k_n)` is the undamped contact duration of the two smallest grains, "
     "`m_eff = m_min / 2`, `m_min = rho_g pi (Rav (1 - delta))^2`. With the defaults of Table I, "
     "`t_c = 4.63e-6 s`.\n"
+    "- **Integrator available**: `integrator.method = \"arkode\"` or `\"cvode\"` needs a "
+    "build with SUNDIALS (CMake option `GS_WITH_SUNDIALS`, on when SUNDIALS is found).\n"
     "- **Cycles**: `loading.min_cycles <= loading.max_cycles`.\n";
 
 }  // namespace
@@ -799,6 +836,20 @@ const std::vector<ParameterInfo>& parameter_table() {
     return rows;
   }();
   return table;
+}
+
+const char* integrator_name(IntegratorMethod m) {
+  for (const auto& n : kIntegratorMethods)
+    if (n.value == m) return n.name.data();
+  return "?";
+}
+
+bool sundials_available() {
+#if defined(GS_HAVE_SUNDIALS)
+  return true;
+#else
+  return false;
+#endif
 }
 
 double contact_time_min(const Config& c) {

@@ -10,6 +10,9 @@
 namespace gs {
 
 enum class DampingMode { Restitution, Coefficient };
+// Velocity Verlet (production), or a SUNDIALS adaptive stepper as the reference that
+// validates it (docs/INTEGRATORS.md): ARKODE's explicit Runge-Kutta ERKStep, CVODE's Adams.
+enum class IntegratorMethod { Verlet, Arkode, Cvode };
 
 struct Config {
   struct Packing {
@@ -45,6 +48,13 @@ struct Config {
     double step = 0.0;                // explicit dt [s]; 0 = derived from step_fraction
     bool operator==(const Time&) const = default;
   } time;
+  struct Integrator {
+    IntegratorMethod method = IntegratorMethod::Verlet;
+    double relative_tolerance = 1e-6;   // SUNDIALS steppers: relative tolerance
+    double absolute_tolerance = 1e-9;   // ... absolute, in units of Rav, Rav/t_c, 1/t_c
+    double max_step_fraction = 0.1;     // ... largest internal step / t_c
+    bool operator==(const Integrator&) const = default;
+  } integrator;
   struct Neighbors {
     double skin = 0.2;                // Verlet skin in units of Rav
     bool operator==(const Neighbors&) const = default;
@@ -112,6 +122,11 @@ std::string to_json(const Config& c);
 // The parameter table as Markdown (docs/CONFIG.md) and as a plain text table (check --defaults).
 std::string parameter_table_markdown();
 std::string parameter_table_text();
+
+// "verlet", "arkode", "cvode".
+const char* integrator_name(IntegratorMethod m);
+// Whether this build has the SUNDIALS integrators (CMake option GS_WITH_SUNDIALS).
+bool sundials_available();
 
 // Undamped contact duration of the two smallest grains, t_c = pi sqrt(m_eff / k_n) with
 // m_eff = m_min / 2 and m_min = rho pi (Rav (1 - delta))^2 (mass per unit thickness) [s].

@@ -101,8 +101,8 @@ TEST(Config, EveryKeyHasAUnitRangeAndMeaning) {
 }
 
 TEST(Config, TableCoversEveryFieldOfConfig) {
-  // Config has 36 fields (8 sections); a field without a row would never be read or written.
-  EXPECT_EQ(parameter_table().size(), 36u);
+  // Config has 40 fields (9 sections); a field without a row would never be read or written.
+  EXPECT_EQ(parameter_table().size(), 40u);
   std::set<std::string> keys;
   for (const ParameterInfo& p : parameter_table()) keys.insert(p.key);
   EXPECT_EQ(keys.size(), parameter_table().size()) << "duplicate keys";
@@ -432,8 +432,8 @@ TEST(Config, DocsConfigMdMatchesTable) {
 TEST(Config, MarkdownHasOneTablePerSection) {
   const std::string md = parameter_table_markdown();
   EXPECT_TRUE(md.starts_with("# Configuration reference\n")) << md;
-  for (const char* section : {"packing", "contact", "damping", "time", "neighbors", "compaction",
-                              "loading", "safety"})
+  for (const char* section : {"packing", "contact", "damping", "time", "integrator", "neighbors",
+                              "compaction", "loading", "safety"})
     EXPECT_TRUE(contains(md, std::string("\n## [") + section + "]\n")) << section;
   for (const ParameterInfo& p : parameter_table())
     EXPECT_TRUE(contains(md, "| `" + p.key + "` |")) << p.key;
