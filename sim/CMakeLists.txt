@@ -10,8 +10,15 @@ endif()
 # The engine: state, contact law, neighbours, forces, integrator, measures, protocol, and the
 # mapping to the checkpoint contract. Used by every binary.
 add_library(gs_engine STATIC
-  system.cpp neighbors.cpp forces.cpp model.cpp measure.cpp generate.cpp protocol.cpp snapshot.cpp runner.cpp)
+  system.cpp neighbors.cpp forces.cpp model.cpp measure.cpp generate.cpp protocol.cpp snapshot.cpp runner.cpp
+  integrator.cpp)
 target_link_libraries(gs_engine PUBLIC gs_config gs_checkpoints Eigen3::Eigen PkgConfig::XXHASH)
+if(GS_WITH_SUNDIALS)
+  # The validation integrators (ARKODE ERKStep, CVODE Adams); optional, see docs/INTEGRATORS.md.
+  target_sources(gs_engine PRIVATE sundials_integrators.cpp)
+  target_link_libraries(gs_engine PRIVATE SUNDIALS::arkode_shared SUNDIALS::cvode_shared
+                        SUNDIALS::nvecserial_shared SUNDIALS::sunnonlinsolfixedpoint_shared)
+endif()
 if(GS_WITH_OPENMP)
   target_link_libraries(gs_engine PUBLIC OpenMP::OpenMP_CXX)
 endif()

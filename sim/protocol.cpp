@@ -34,12 +34,43 @@ double strain_rate_for(const Config& c) {
          (2.0 * c.packing.mean_radius);
 }
 
-Protocol::Protocol(const Config& c, const System& s) : cfg_(c) {
+Protocol::Protocol(const Config& c, const System& s) : cfg_(c), integrator_(make_integrator(c.integrator)) {
   st_.phase = Phase::Compaction;
   st_.friction = c.contact.friction;
   st_.compaction_y_bottom = s.walls.y_bottom;
   st_.compaction_y_top = s.walls.y_top;
   st_.compaction_speed = c.compaction.wall_speed;
+}
+
+Protocol::Protocol(const Config& c, ProtocolState st)
+    : cfg_(c), st_(std::move(st)), integrator_(make_integrator(c.integrator)) {}
+
+void Protocol::step(System& s, double y_bottom_next, double y_top_next) {
+  try {
+    integrator_->step(s, y_bottom_next, y_top_next);
+  } catch (const IntegratorFailure& e) {
+    throw NumericalFailure(s.step, e.what());
+  }
+}
+
+void Protocol::add_integrator_stats(BoundaryReport& r, const System& s) {
+  if (integrator_->method() == IntegratorMethod::Verlet) return;  // one step per dt: nothing to say
+  const IntegratorStats st = integrator_->take_stats();
+  ckpt::Event e = make_event("integrator_stats");
+  e.with("integrator", std::string(integrator_name(integrator_->method())))
+      .with("solver", integrator_->description())
+      .with("cycle", st_.cycle)
+      .with("step", s.step)
+      .with("steps", st.steps)
+      .with("rejected_steps", st.rejected)
+      .with("rhs_evaluations", st.rhs_evaluations)
+      .with("resets", st.resets)
+      .with("restarts", st.restarts)
+      .with("spring_projections", st.projections)
+      .with("smallest_step", st.steps > 0 ? st.smallest_step : 0.0)
+      .with("largest_step", st.largest_step)
+      .with("dt", s.model.dt);
+  r.events.push_back(e);
 }
 
 void Protocol::sample(System& s) {
@@ -103,7 +134,7 @@ BoundaryReport Protocol::compact(System& s, const std::function<void(const Progr
     if (st_.phase_step == 0) sample(s);
     while (porosity(s) >= psi) {
       const double shift = v * dt * static_cast<double>(st_.phase_step + 1);
-      gs::advance(s, st_.compaction_y_bottom + shift, st_.compaction_y_top - shift);
+      step(s, st_.compaction_y_bottom + shift, st_.compaction_y_top - shift);
       ++st_.phase_step;
       if (st_.phase_step % every == 0) {
         sample(s);
@@ -125,7 +156,7 @@ BoundaryReport Protocol::compact(System& s, const std::function<void(const Progr
   const std::int64_t relax_every = std::max<std::int64_t>(1, max_steps / 100);
   const double ke_stop = cfg_.compaction.relax_energy_fraction * st_.relax_kinetic0;
   while (st_.phase_step < max_steps) {
-    gs::advance(s, yb, yt);
+    step(s, yb, yt);
     ++st_.phase_step;
     if (s.step % check == 0) check_health(s);
     if (st_.phase_step % relax_every == 0) {
@@ -163,7 +194,9 @@ BoundaryReport Protocol::compact(System& s, const std::function<void(const Progr
       .with("wall_speed", wall_speed())
       .with("branch_steps", st_.branch_steps)
       .with("dt", dt);
-  return {Boundary::CompactionDone, {walls_stopped, done}, false};
+  BoundaryReport r{Boundary::CompactionDone, {walls_stopped, done}, false};
+  add_integrator_stats(r, s);
+  return r;
 }
 
 BoundaryReport Protocol::branch(System& s, const std::function<void(const Progress&)>& progress) {
@@ -184,7 +217,7 @@ BoundaryReport Protocol::branch(System& s, const std::function<void(const Progre
     const std::int64_t k = st_.phase_step + 1;
     const double eps = emax * static_cast<double>(loading ? k : nb - k) / static_cast<double>(nb);
     const double H = st_.height0 * (1.0 - eps);
-    gs::advance(s, st_.center - 0.5 * H, st_.center + 0.5 * H);
+    step(s, st_.center - 0.5 * H, st_.center + 0.5 * H);
     ++st_.phase_step;
     if (s.step % check == 0) check_health(s);
     if (st_.phase_step % every == 0) {
@@ -208,6 +241,7 @@ BoundaryReport Protocol::branch(System& s, const std::function<void(const Progre
   }
 
   BoundaryReport r{Boundary::CycleCompleted, {cycle_completed_event(s)}, false};
+  add_integrator_stats(r, s);
   const bool stationary = st_.cycle >= cfg_.loading.min_cycles && st_.last_loop_distance >= 0 &&
                           st_.last_loop_distance < cfg_.loading.loop_tolerance;
   if (stationary || st_.cycle >= cfg_.loading.max_cycles) {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "checkpoints/checkpoint.hpp"
 #include "checkpoints/journal.hpp"
 #include "sim/config.hpp"
+#include "sim/integrator.hpp"
 #include "sim/system.hpp"
 
 namespace gs {
@@ -85,10 +87,11 @@ class NumericalFailure : public std::runtime_error {
 
 class Protocol {
  public:
-  // A new protocol at the start of compaction of system `s`.
+  // A new protocol at the start of compaction of system `s`. Both constructors make the
+  // integrator that integrator.method selects (sim/integrator.hpp).
   Protocol(const Config& c, const System& s);
   // A protocol restored from a checkpoint.
-  Protocol(const Config& c, ProtocolState st) : cfg_(c), st_(std::move(st)) {}
+  Protocol(const Config& c, ProtocolState st);
 
   // Advance `s` to the next boundary. `progress` is called at every sample.
   BoundaryReport advance(System& s, const std::function<void(const Progress&)>& progress);
@@ -98,8 +101,13 @@ class Protocol {
   CycleRecord& record() { return record_; }
   bool finished() const { return st_.phase == Phase::Finished; }
   double wall_speed() const { return 0.5 * st_.strain_rate * st_.height0; }
+  Integrator& integrator() { return *integrator_; }
 
  private:
+  // One time step by the integrator; its failures become NumericalFailure.
+  void step(System& s, double y_bottom_next, double y_top_next);
+  // SUNDIALS runs: an "integrator_stats" event for the interval since the last one.
+  void add_integrator_stats(BoundaryReport& r, const System& s);
   BoundaryReport compact(System& s, const std::function<void(const Progress&)>& progress);
   BoundaryReport branch(System& s, const std::function<void(const Progress&)>& progress);
   void sample(System& s);
@@ -110,6 +118,7 @@ class Protocol {
   Config cfg_;
   ProtocolState st_;
   CycleRecord record_;
+  std::unique_ptr<Integrator> integrator_;
 };
 
 // Strain rate from the inertial-number target: I = rate * 2 Rav * sqrt(rho / P_ref).

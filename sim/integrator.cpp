@@ -1,0 +1,53 @@
+#include "sim/integrator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#if defined(GS_HAVE_SUNDIALS)
+#include "sim/sundials_integrators.hpp"
+#endif
+
+namespace gs {
+
+void IntegratorStats::add_step(double h) {
+  ++steps;
+  smallest_step = std::min(smallest_step, h);
+  largest_step = std::max(largest_step, h);
+}
+
+IntegratorStats Integrator::take_stats() {
+  IntegratorStats s = stats_;
+  stats_ = IntegratorStats{};
+  return s;
+}
+
+void VerletIntegrator::step(System& s, double y_bottom_next, double y_top_next) {
+  advance(s, y_bottom_next, y_top_next);
+  // One force evaluation per step, of fixed length: the statistics are bookkeeping only.
+  stats_.add_step(s.model.dt);
+  ++stats_.rhs_evaluations;
+}
+
+std::unique_ptr<Integrator> make_integrator(const Config::Integrator& settings) {
+  switch (settings.method) {
+    case IntegratorMethod::Verlet: return std::make_unique<VerletIntegrator>();
+    case IntegratorMethod::Arkode:
+    case IntegratorMethod::Cvode:
+#if defined(GS_HAVE_SUNDIALS)
+      return make_sundials_integrator(settings);
+#else
+      throw std::invalid_argument(std::string("integrator.method = \"") + integrator_name(settings.method) +
+                                  "\" needs SUNDIALS, which this build does not have (GS_WITH_SUNDIALS=OFF)");
+#endif
+  }
+  throw std::invalid_argument("integrator.method: unknown method");
+}
+
+double contact_time_of(const System& s) {
+  const auto& m = s.grains.mass;
+  const double m_min = m.empty() ? 0.0 : *std::min_element(m.begin(), m.end());
+  return std::numbers::pi * std::sqrt(0.5 * m_min / s.model.kn);
+}
+
+}  // namespace gs
