@@ -2,13 +2,17 @@
 // uniaxial load (Petit & Medina). Exit codes: 0 success, 1 run failure, 2 bad usage or input.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "checkpoints/checkpoint.hpp"
 #include "gs/version.hpp"
 #include "sim/config.hpp"
 #include "sim/generate.hpp"
+#include "sim/integrator_compare.hpp"
 #include "sim/runner.hpp"
 
 namespace {
@@ -16,6 +20,48 @@ namespace {
 int fail_input(const std::string& what) {
   std::cerr << "granular-sim: " << what << "\n";
   return 2;
+}
+
+// --time: seconds, or contact durations with the suffix "tc" ("1tc", "0.5 tc").
+bool parse_duration(const std::string& text, gs::CompareOptions& opt) {
+  char* end = nullptr;
+  const double x = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || !std::isfinite(x) || x <= 0.0) return false;
+  std::string rest(end);
+  std::erase(rest, ' ');
+  if (rest.empty() || rest == "s") {
+    opt.time = x;
+    return true;
+  }
+  if (rest == "tc") {
+    opt.time = 0.0;
+    opt.periods = x;
+    return true;
+  }
+  return false;
+}
+
+int compare_integrators(const std::string& input, const std::string& time, const std::string& out,
+                        const gs::CompareOptions& base) {
+  if (!gs::sundials_available())
+    return fail_input("compare-integrators: SUNDIALS is unavailable in this build (configured with "
+                      "GS_WITH_SUNDIALS=OFF or SUNDIALS not found), and the comparison needs its ARKODE "
+                      "and CVODE steppers as the reference; install libsundials-dev and rebuild");
+  gs::CompareOptions opt = base;
+  if (!parse_duration(time, opt))
+    return fail_input("compare-integrators: --time " + time + ": expected a positive duration in seconds "
+                      "(e.g. 4.6e-6) or in contact durations t_c with the suffix tc (e.g. 1tc)");
+  const gs::CompareStart start = gs::compare_start(input);
+  const gs::Comparison c = gs::compare_integrators(start, opt);
+  std::cout << gs::comparison_text(c);
+  if (!out.empty()) {
+    std::ofstream f(out, std::ios::binary | std::ios::trunc);
+    f << gs::comparison_json(c);
+    f.flush();
+    if (!f) return fail_input("compare-integrators: " + out + ": cannot write");
+    std::cout << "  written: " << out << "\n";
+  }
+  return 0;
 }
 
 }  // namespace
@@ -55,6 +101,25 @@ int main(int argc, char** argv) {
   check->add_flag("--markdown", markdown, "With --defaults: as Markdown (docs/CONFIG.md)");
   check->add_flag("--json", json, "Print the resolved configuration as JSON instead of TOML");
 
+  std::string compare_input, compare_time = "1tc", compare_out;
+  gs::CompareOptions compare_opt;
+  CLI::App* compare = app.add_subcommand(
+      "compare-integrators",
+      "Advance one state by T with velocity Verlet at dt, dt/2, dt/4 and with the SUNDIALS steppers "
+      "(ARKODE, CVODE) at a tight tolerance; print the deviations, Verlet's observed order and whether dt "
+      "is within tolerance (docs/INTEGRATORS.md). Needs a build with SUNDIALS.");
+  compare->add_option("input", compare_input, "A checkpoint (*.h5: its /state, continued by the next protocol phase's "
+                                              "wall motion) or a configuration (made and compacted first)")
+      ->required()->check(CLI::ExistingFile);
+  compare->add_option("--time", compare_time, "Duration T: seconds, or contact durations with suffix tc (default 1tc)");
+  compare->add_option("--out", compare_out, "Also write the results as JSON to this file");
+  compare->add_option("--rtol", compare_opt.reference_tolerance, "Relative tolerance of the SUNDIALS references (atol = rtol/100)")
+      ->check(CLI::Range(1e-14, 1e-3));
+  compare->add_option("--tolerance", compare_opt.tolerance,
+                      "Verdict: largest contact-force deviation at dt / largest contact force must not exceed this")
+      ->check(CLI::Range(0.0, 1.0));
+  compare->add_option("--threads", threads, "Threads for the force loops")->check(CLI::Range(1, 1024));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -72,6 +137,10 @@ int main(int argc, char** argv) {
       return gs::run_new(cfg, out_dir, opt);
     }
     if (*resume) return gs::resume_run(run_dir, opt);
+    if (*compare) {
+      gs::set_threads(threads);
+      return compare_integrators(compare_input, compare_time, compare_out, compare_opt);
+    }
     if (*check) {
       if (defaults) {
         std::cout << (markdown ? gs::parameter_table_markdown() : gs::parameter_table_text());
