@@ -11,10 +11,14 @@
 #include <unistd.h>
 #include <xxhash.h>
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <type_traits>
 #include <utility>
@@ -318,6 +322,8 @@ std::string hdf5_reason() {
 }
 
 // Everything below throws through these, so that each message carries the file name.
+constexpr std::size_t kSealBytes = 512;  // HDF5 user blocks are 0 or a power of two >= 512
+
 struct Site {
   std::string file;  // as shown in messages
   std::uintmax_t file_bytes = 0;  // a dataset claiming more data than this is damaged
@@ -407,6 +413,7 @@ CreationProperties creation_properties(const Site& site) {
           "cannot set library version bounds");
   p.fcpl = site.own(H5Pcreate(H5P_FILE_CREATE), H5Pclose, "", "cannot create property list");
   site.ok(H5Pset_obj_track_times(p.fcpl.get(), false), "", "cannot disable timestamps");
+  site.ok(H5Pset_userblock(p.fcpl.get(), kSealBytes), "", "cannot reserve the seal block");
   p.gcpl = site.own(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, "", "cannot create property list");
   site.ok(H5Pset_obj_track_times(p.gcpl.get(), false), "", "cannot disable timestamps");
   p.dcpl = site.own(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "", "cannot create property list");
@@ -502,6 +509,63 @@ void write_group(hid_t root, const std::string& path, const Group& g,
     const std::string label = dataset_label(where, name);
     check_object_name(name, label, site);
     write_column(group.get(), name, column, label, props, site);
+  }
+}
+
+// -----------------------------------------------------------------------------------------
+// The seal: the first kSealBytes of every checkpoint are an HDF5 user block (HDF5, h5py and
+// h5dump skip it) holding the length and XXH3-128 of the bytes after it. read() checks the
+// seal before HDF5 parses anything, so a damaged file is refused without HDF5 ever walking
+// damaged metadata (HDF5 1.10 can loop forever on a damaged global heap: found by fuzzing).
+[[noreturn]] void fail_errno(const Site& site, const std::string& what);
+
+constexpr char kSealMagic[] = "granular-solids-checkpoint seal v1\n";
+
+std::string seal_text(std::uintmax_t length, const std::string& hash) {
+  std::string text = std::string(kSealMagic) + "length " + std::to_string(length) + "\nxxh3-128 " + hash + "\n";
+  text.resize(kSealBytes, '\0');
+  return text;
+}
+
+std::string read_bytes(const fs::path& file, const Site& site) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) fail_errno(site, "cannot open");
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) fail_errno(site, "cannot read");
+  return bytes;
+}
+
+std::string hash_hex(const char* data, std::size_t n) {
+  const XXH128_hash_t h = XXH3_128bits(data, n);
+  char buf[33];
+  std::snprintf(buf, sizeof buf, "%016llx%016llx", static_cast<unsigned long long>(h.high64),
+                static_cast<unsigned long long>(h.low64));
+  return buf;
+}
+
+void write_seal(const fs::path& file, const Site& site) {
+  const std::string bytes = read_bytes(file, site);
+  if (bytes.size() < kSealBytes) site.fail("", "file shorter than its seal block");
+  const std::string text = seal_text(bytes.size() - kSealBytes, hash_hex(bytes.data() + kSealBytes, bytes.size() - kSealBytes));
+  std::fstream io(file, std::ios::in | std::ios::out | std::ios::binary);
+  io.write(text.data(), static_cast<std::streamsize>(text.size()));
+  io.flush();
+  if (!io) fail_errno(site, "cannot write the seal");
+}
+
+void check_seal(const fs::path& file, const Site& site) {
+  const std::string bytes = read_bytes(file, site);
+  const std::string magic(kSealMagic);
+  if (bytes.compare(0, magic.size(), magic) != 0)
+    site.fail("seal", "not a granular-solids checkpoint (no seal block at the start of the file)");
+  if (bytes.size() < kSealBytes) site.fail("seal", "file is shorter than its seal block (truncated)");
+  const std::size_t n = bytes.size() - kSealBytes;
+  const std::string expected = seal_text(n, hash_hex(bytes.data() + kSealBytes, n));
+  if (bytes.compare(0, kSealBytes, expected) != 0) {
+    std::string header(bytes.data(), ::strnlen(bytes.data(), kSealBytes));
+    std::replace(header.begin(), header.end(), '\n', ' ');
+    site.fail("seal", "file bytes do not match the seal (damaged or truncated: " + std::to_string(n) +
+                          " bytes after the seal; seal says: " + header.substr(magic.size()) + ")");
   }
 }
 
@@ -770,6 +834,7 @@ void write_atomic(Checkpoint c, const fs::path& path) {
   const QuietHdf5 quiet;
   try {
     write_hdf5(c, tmp, site);
+    write_seal(tmp, site);
     fsync_path(tmp, O_RDONLY, site);
     if (fault_point("checkpoint.tmp_written")) die();
     if (::rename(tmp.c_str(), path.c_str()) != 0)
@@ -782,11 +847,18 @@ void write_atomic(Checkpoint c, const fs::path& path) {
   fsync_path(directory_of(path), O_RDONLY | O_DIRECTORY, site);
 }
 
+void seal(const fs::path& path) {
+  const Site site{path.string()};
+  write_seal(path, site);
+  fsync_path(path, O_RDONLY, site);
+}
+
 Checkpoint read(const fs::path& path) {
   std::error_code size_error;
   const Site site{path.string(), fs::file_size(path, size_error)};
   const QuietHdf5 quiet;
   check_readable(path, site);
+  check_seal(path, site);
   Handle f = site.own(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "",
                       "not a readable HDF5 file");
   Handle root = site.own(H5Gopen2(f.get(), "/", H5P_DEFAULT), H5Gclose, "group /",

@@ -67,7 +67,12 @@ std::string digest(const Checkpoint& c);
 // leaves any existing PATH untouched on failure.
 void write_atomic(Checkpoint c, const std::filesystem::path& path);
 
-// Read and verify: format name, a known format version (<= kFormatVersion), and the digest.
+// Seals a checkpoint file in place: writes the length and XXH3-128 of its bytes into the
+// 512-byte user block at its start, which read() checks before HDF5 parses anything. For
+// files edited on purpose (repair tools, tests); write_atomic seals what it writes.
+void seal(const std::filesystem::path& path);
+
+// Read and verify: the seal (a damaged or truncated file is refused before HDF5 reads it), format name, a known format version (<= kFormatVersion), and the digest.
 // Throws CheckpointError naming the file and the offending dataset/attribute.
 Checkpoint read(const std::filesystem::path& path);
 

@@ -98,10 +98,11 @@ TEST_F(LoadRun, FlippedByteIsRefusedNamingTheFile) {
   io.write(&byte, 1);
   io.close();
 
+  // The seal at the start of the file catches the damage before HDF5 reads it.
   const ckpt::CheckpointError e = refusal();
   EXPECT_EQ(e.file(), file.string());
-  EXPECT_EQ(e.object(), "attribute /state_digest");
-  EXPECT_TRUE(contains(e.what(), "digest mismatch")) << e.what();
+  EXPECT_EQ(e.object(), "seal");
+  EXPECT_TRUE(contains(e.what(), "do not match the seal")) << e.what();
 }
 
 TEST_F(LoadRun, ForeignCheckpointIsRefusedNamingItsRunId) {
@@ -159,6 +160,7 @@ TEST_F(LoadRun, WrongFormatVersionIsRefused) {
     H5Awrite(a, H5T_NATIVE_INT64, &v);
     H5Aclose(a), H5Sclose(space), H5Fclose(f);
   }
+  ckpt::seal(file);  // an edit on purpose: re-sealed, so the version check is reached
   const ckpt::CheckpointError e = refusal();
   EXPECT_EQ(e.file(), file.string());
   EXPECT_EQ(e.object(), "attribute /format_version");

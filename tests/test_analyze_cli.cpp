@@ -232,7 +232,7 @@ TEST_F(AnalyzeCli, DamagedCheckpointExitsTwoNamingTheFileAndWritingNothing) {
   const Result r = run(kAnalyze + " " + q(copy), scratch_);
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.err, file.string())) << r.err;
-  EXPECT_TRUE(contains(r.err, "attribute /state_digest")) << r.err;
+  EXPECT_TRUE(contains(r.err, "do not match the seal")) << r.err;
   EXPECT_TRUE(nothing_written(copy, "analysis"));
 }
 

@@ -309,6 +309,7 @@ TEST_F(CheckpointTest, FixedLengthStringAttributesAreAccepted) {
     H5Awrite(a, t, text.data());
     H5Aclose(a), H5Sclose(space), H5Tclose(t);
   }
+  seal(dir_ / "c.h5");  // an edit on purpose: re-sealed
   // Same text, so the digest still matches.
   EXPECT_EQ(read(dir_ / "c.h5").root.at("producer"), Attribute(std::string("granular-solids 0.1.0")));
 }
@@ -465,16 +466,22 @@ TEST_F(CheckpointTest, FlippedByteInDatasetIsRefusedNamingTheFile) {
     size = H5Dget_storage_size(d);
     H5Dclose(d);
   }
+  seal(path);  // an edit on purpose: re-sealed, so the deeper checks are reached
   ASSERT_NE(offset, HADDR_UNDEF);
   ASSERT_EQ(size, 8000u);
   std::string bytes = bytes_of(path);
   bytes[offset + size / 2 + 3] ^= 0x10;
   put_bytes(path, bytes);
 
+  // The seal catches the damage before HDF5 reads the file...
   const CheckpointError e = thrown_by([&] { read(path); });
   EXPECT_EQ(e.file(), path.string());
-  EXPECT_TRUE(contains(e.what(), "digest mismatch: stored ")) << e.what();
+  EXPECT_TRUE(contains(e.what(), "do not match the seal")) << e.what();
   EXPECT_TRUE(contains(e.what(), path.string())) << e.what();
+  // ...and a damaged file sealed anew (a careless repair) still fails the content digest.
+  seal(path);
+  const CheckpointError again = thrown_by([&] { read(path); });
+  EXPECT_TRUE(contains(again.what(), "digest mismatch: stored ")) << again.what();
 }
 
 TEST_F(CheckpointTest, TruncatedFileIsRefused) {
@@ -506,8 +513,8 @@ TEST_F(CheckpointTest, ForeignHdf5FileIsRefusedAsNotACheckpoint) {
     H5Fclose(f);
   }
   const CheckpointError e = thrown_by([&] { read(dir_ / "other.h5"); });
-  EXPECT_EQ(e.object(), "attribute /format");
-  EXPECT_TRUE(contains(e.what(), "missing: not a granular-solids-checkpoint file")) << e.what();
+  EXPECT_EQ(e.object(), "seal");
+  EXPECT_TRUE(contains(e.what(), "not a granular-solids checkpoint")) << e.what();
 }
 
 TEST_F(CheckpointTest, FutureFormatVersionIsRefused) {
@@ -517,6 +524,7 @@ TEST_F(CheckpointTest, FutureFormatVersionIsRefused) {
     RawFile f(path);
     replace_int64_attribute(f.id, "format_version", kFormatVersion + 1);
   }
+  seal(path);  // an edit on purpose: re-sealed, so the deeper checks are reached
   const CheckpointError e = thrown_by([&] { read(path); });
   EXPECT_EQ(e.object(), "attribute /format_version");
   EXPECT_TRUE(contains(e.what(), "unsupported format version 2 (this build reads 1..1)")) << e.what();
@@ -529,6 +537,7 @@ TEST_F(CheckpointTest, ChangedAttributeIsRefusedByTheDigest) {
     RawFile f(path);
     replace_int64_attribute(f.id, "step", 1);
   }
+  seal(path);  // an edit on purpose: re-sealed, so the deeper checks are reached
   const CheckpointError e = thrown_by([&] { read(path); });
   EXPECT_EQ(e.object(), "attribute /state_digest");
 }
@@ -544,6 +553,7 @@ TEST_F(CheckpointTest, DatasetOfUnexpectedRankIsRefusedNamingIt) {
                                H5P_DEFAULT, H5P_DEFAULT);
     H5Dclose(d), H5Sclose(space);
   }
+  seal(path);  // an edit on purpose: re-sealed, so the deeper checks are reached
   const CheckpointError e = thrown_by([&] { read(path); });
   EXPECT_EQ(e.object(), "dataset /state/grains/xy");
   EXPECT_TRUE(contains(e.what(), "expected 1-D float64 or int64, found 2-D float64")) << e.what();
@@ -560,6 +570,7 @@ TEST_F(CheckpointTest, DatasetOfUnexpectedTypeIsRefusedNamingIt) {
                                H5P_DEFAULT, H5P_DEFAULT);
     H5Dclose(d), H5Sclose(space);
   }
+  seal(path);  // an edit on purpose: re-sealed, so the deeper checks are reached
   const CheckpointError e = thrown_by([&] { read(path); });
   EXPECT_EQ(e.object(), "dataset /samples/flag");
   EXPECT_TRUE(contains(e.what(), "found 1-D int32")) << e.what();
