@@ -132,7 +132,8 @@ BoundaryReport Protocol::compact(System& s, const std::function<void(const Progr
   if (st_.phase == Phase::Compaction) {
     s.mu = cfg_.compaction.friction;
     if (st_.phase_step == 0) sample(s);
-    while (porosity(s) >= psi) {
+    // porosity < psi  <=>  gap < H*: compare the gap, not a fresh O(N) porosity, every step.
+    while (s.walls.gap() >= target_gap) {
       const double shift = v * dt * static_cast<double>(st_.phase_step + 1);
       step(s, st_.compaction_y_bottom + shift, st_.compaction_y_top - shift);
       ++st_.phase_step;
