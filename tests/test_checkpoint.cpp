@@ -559,6 +559,29 @@ TEST_F(CheckpointTest, DatasetOfUnexpectedRankIsRefusedNamingIt) {
   EXPECT_TRUE(contains(e.what(), "expected 1-D float64 or int64, found 2-D float64")) << e.what();
 }
 
+// Regression (fuzzing): a damaged header claiming an enormous column made the reader allocate
+// what it claimed. A contiguous dataset of 1e12 doubles whose storage was never written
+// claims 8 TB in a file of a few kB: refused before any allocation.
+TEST_F(CheckpointTest, ColumnClaimingMoreThanTheFileHoldsIsRefusedBeforeAllocating) {
+  const fs::path path = dir_ / "c.h5";
+  write_atomic(realistic(10), path);
+  {
+    RawFile f(path);
+    const hsize_t dims[1] = {1'000'000'000'000ULL};
+    const hid_t space = H5Screate_simple(1, dims, nullptr);
+    const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_alloc_time(dcpl, H5D_ALLOC_TIME_LATE);
+    const hid_t d = H5Dcreate2(f.id, "/state/grains/huge", H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    ASSERT_GE(d, 0);
+    H5Dclose(d), H5Pclose(dcpl), H5Sclose(space);
+  }
+  seal(path);
+  ASSERT_LT(fs::file_size(path), 1u << 20);
+  const CheckpointError e = thrown_by([&] { read(path); });
+  EXPECT_EQ(e.object(), "dataset /state/grains/huge");
+  EXPECT_TRUE(contains(e.what(), "more than the")) << e.what();
+}
+
 TEST_F(CheckpointTest, DatasetOfUnexpectedTypeIsRefusedNamingIt) {
   const fs::path path = dir_ / "c.h5";
   write_atomic(realistic(10), path);
