@@ -21,6 +21,18 @@ namespace {
 
 std::vector<std::int64_t> widen(const std::vector<std::int32_t>& v) { return {v.begin(), v.end()}; }
 
+// A float64 column that must have as many rows as the group's key column (`key`, e.g.
+// /state/grains/id); a mismatch names the dataset.
+std::vector<double> sized_doubles(const ckpt::Group& g, const std::string& where, const char* name,
+                                  std::size_t rows, const std::string& key, const std::string& file) {
+  const auto& v = g.doubles(name, where);
+  if (v.size() != rows)
+    throw ckpt::CheckpointError(file, where + "/" + name,
+                                "expected " + std::to_string(rows) + " rows like " + key + ", found " +
+                                    std::to_string(v.size()));
+  return v;
+}
+
 ckpt::Group samples_group(const std::vector<Sample>& smp) {
   std::vector<std::int64_t> step, phase;
   std::vector<double> t, e, sxx, syy, sxy, wb, wt, por, z, ke;
@@ -95,14 +107,7 @@ Restored restore(const ckpt::Checkpoint& c, const Config& cfg, const std::string
   Grains g;
   g.id = gg.integers("id", gw);
   const std::size_t n = g.id.size();
-  const auto column = [&](const char* name) {
-    const auto& v = gg.doubles(name, gw);
-    if (v.size() != n)
-      throw ckpt::CheckpointError(file, gw + "/" + name,
-                                  "expected " + std::to_string(n) + " rows like /state/grains/id, found " +
-                                      std::to_string(v.size()));
-    return v;
-  };
+  const auto column = [&](const char* name) { return sized_doubles(gg, gw, name, n, gw + "/id", file); };
   g.x = column("x");
   g.y = column("y");
   g.vx = column("vx");
@@ -181,10 +186,7 @@ Restored restore(const ckpt::Checkpoint& c, const Config& cfg, const std::string
   const auto& ci = cg.integers("i", cw);
   const auto& cj = cg.integers("j", cw);
   const auto contact_column = [&](const char* name) {
-    const auto& v = cg.doubles(name, cw);
-    if (v.size() != ci.size())
-      throw ckpt::CheckpointError(file, cw + "/" + name, "length differs from /state/contacts/i");
-    return v;
+    return sized_doubles(cg, cw, name, ci.size(), cw + "/i", file);
   };
   ContactHistory h;
   h.spring = contact_column("spring");
@@ -219,8 +221,7 @@ Packing packing_from_checkpoint(const ckpt::Checkpoint& c, const std::string& fi
   const std::size_t n = p.grains.id.size();
   p.grains.resize(n);
   for (auto [name, dst] : {std::pair{"x", &p.grains.x}, {"y", &p.grains.y}, {"radius", &p.grains.radius}}) {
-    *dst = gg.doubles(name, gw);
-    if (dst->size() != n) throw ckpt::CheckpointError(file, gw + "/" + name, "length differs from /state/grains/id");
+    *dst = sized_doubles(gg, gw, name, n, gw + "/id", file);
   }
   p.walls.width = wg.real("width", "/state/walls");
   p.walls.y_bottom = wg.real("y_bottom", "/state/walls");
