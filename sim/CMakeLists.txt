@@ -11,7 +11,7 @@ endif()
 # mapping to the checkpoint contract. Used by every binary.
 add_library(gs_engine STATIC
   system.cpp neighbors.cpp forces.cpp model.cpp measure.cpp generate.cpp protocol.cpp snapshot.cpp runner.cpp
-  integrator.cpp integrator_compare.cpp)
+  integrator.cpp integrator_compare.cpp lammps.cpp)
 target_link_libraries(gs_engine PUBLIC gs_config gs_checkpoints Eigen3::Eigen PkgConfig::XXHASH)
 if(GS_WITH_SUNDIALS)
   # The validation integrators (ARKODE ERKStep, CVODE Adams); optional, see docs/INTEGRATORS.md.

@@ -202,7 +202,8 @@ constexpr Parameter kParameters[] = {
          "grain density rho_g, disks of unit thickness (Table I: 2.65 g/cm^3)"),
     integer(GS_KEY(packing, seed), 0, kInt64Max, "-", "seed of the random placement"),
     text(GS_KEY(packing, file), {}, "-",
-         "initial packing: \"\" = random placement, else a CSV file (x,y,r) or a checkpoint"),
+         "initial packing: \"\" = random placement, else a CSV file (x,y,r), a checkpoint (*.h5) "
+         "or a LAMMPS data file (*.data, *.lmp; atom_style sphere, its box as the box)"),
 
     text(GS_KEY(contact, law), kContactLaws, "-", "contact law: linear spring-dashpot (Table I)"),
     real(GS_KEY(contact, normal_stiffness), above(0), kUnbounded, "Pa",

@@ -13,6 +13,7 @@
 #include "sim/config.hpp"
 #include "sim/generate.hpp"
 #include "sim/integrator_compare.hpp"
+#include "sim/lammps.hpp"
 #include "sim/runner.hpp"
 
 namespace {
@@ -120,6 +121,24 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0));
   compare->add_option("--threads", threads, "Threads for the force loops")->check(CLI::Range(1, 1024));
 
+  std::string export_checkpoint, export_dir;
+  gs::LammpsOptions export_opt;
+  double export_wall_speed = NAN, export_friction = NAN;
+  CLI::App* exporter = app.add_subcommand(
+      "export", "Write a checkpoint's state for another code: --lammps gives a LAMMPS data file (atom_style "
+                "sphere, 2D) and an input script with this project's model (docs/LAMMPS.md).");
+  exporter->add_option("--lammps", export_checkpoint, "The checkpoint (*.h5) to export")
+      ->required()->check(CLI::ExistingFile);
+  exporter->add_option("--out", export_dir, "Directory to write granular.data and in.granular into (created)")
+      ->required();
+  exporter->add_option("--steps", export_opt.steps, "Steps of the script's run (default 1000; -var steps N)")
+      ->check(CLI::Range(static_cast<std::int64_t>(0), static_cast<std::int64_t>(1) << 40));
+  exporter->add_option("--wall-speed", export_wall_speed,
+                       "Each wall's speed towards the centre [m/s] (default: the walls' velocities in the checkpoint)")
+      ->check(CLI::Range(-1e6, 1e6));
+  exporter->add_option("--friction", export_friction, "Coulomb coefficient mu (default: contact.friction)")
+      ->check(CLI::Range(0.0, 1e4));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -140,6 +159,12 @@ int main(int argc, char** argv) {
     if (*compare) {
       gs::set_threads(threads);
       return compare_integrators(compare_input, compare_time, compare_out, compare_opt);
+    }
+    if (*exporter) {
+      if (std::isfinite(export_wall_speed)) export_opt.wall_speed = export_wall_speed;
+      if (std::isfinite(export_friction)) export_opt.friction = export_friction;
+      std::cout << "written: " << gs::export_lammps(export_checkpoint, export_dir, export_opt) << "\n";
+      return 0;
     }
     if (*check) {
       if (defaults) {

@@ -18,6 +18,7 @@
 #include "checkpoints/xdmf.hpp"
 #include "gs/version.hpp"
 #include "sim/generate.hpp"
+#include "sim/lammps.hpp"
 #include "sim/measure.hpp"
 #include "sim/protocol.hpp"
 #include "sim/snapshot.hpp"
@@ -303,6 +304,7 @@ Packing initial_packing(const Config& cfg, Rng& rng, std::string& source) {
     const ckpt::Checkpoint c = ckpt::read(file);
     return packing_from_checkpoint(c, file);
   }
+  if (is_lammps_data_file(file)) return read_lammps_packing(file, cfg);
   return read_csv_packing(file, cfg);
 }
 

@@ -46,7 +46,7 @@ fs::path write(const fs::path& dir, const std::string& name, const std::string& 
 }  // namespace
 
 TEST(Cli, EveryCommandHasHelp) {
-  for (const char* cmd : {"--help", "run --help", "resume --help", "check --help"}) {
+  for (const char* cmd : {"--help", "run --help", "resume --help", "check --help", "export --help"}) {
     const Result r = sim(cmd);
     EXPECT_EQ(r.code, 0) << cmd;
     EXPECT_NE(r.output.find("Usage"), std::string::npos) << cmd << ": " << r.output;
@@ -97,6 +97,16 @@ TEST(Cli, MissingConfigFileIsRefusedWithExitTwo) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("/nonexistent/config.toml"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists("/tmp/never-created"));
+}
+
+TEST(Cli, ExportOfAFileThatIsNoCheckpointIsRefusedAndWritesNothing) {
+  const fs::path d = scratch("export");
+  const fs::path bad = write(d, "bad.h5", "not a checkpoint\n");
+  const Result r = sim("export --lammps " + bad.string() + " --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(bad.string()), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "out"));
+  fs::remove_all(d);
 }
 
 TEST(Cli, ResumeOfADirectoryThatIsNoRunIsRefused) {
