@@ -137,8 +137,8 @@ constexpr Parameter choice(std::string_view key, Accessor<E> at,
 // ------------------------------------------------------------------------------------------
 // The table.
 
-// Contact laws the engine implements. Adding a law (e.g. "hertz_mindlin") is one name here.
-constexpr std::string_view kContactLaws[] = {"linear"};
+// Contact laws the engine implements (sim/contact_law.hpp, sim/hertz_mindlin.hpp).
+constexpr std::string_view kContactLaws[] = {"linear", "hertz_mindlin"};
 
 constexpr EnumName<DampingMode> kDampingModes[] = {
     {"restitution", DampingMode::Restitution},
@@ -205,7 +205,10 @@ constexpr Parameter kParameters[] = {
          "initial packing: \"\" = random placement, else a CSV file (x,y,r), a checkpoint (*.h5) "
          "or a LAMMPS data file (*.data, *.lmp; atom_style sphere, its box as the box)"),
 
-    text(GS_KEY(contact, law), kContactLaws, "-", "contact law: linear spring-dashpot (Table I)"),
+    text(GS_KEY(contact, law), kContactLaws, "-",
+         "contact law: \"linear\" spring-dashpot (Table I), or \"hertz_mindlin\" (the sphere "
+         "law per unit thickness, docs/CONTACT_LAWS.md)",
+         "hertz_mindlin needs integrator.method = \"verlet\""),
     real(GS_KEY(contact, normal_stiffness), above(0), kUnbounded, "Pa",
          "normal stiffness k_n, N/m per m of thickness (Table I: 191.30 GPa)"),
     real(GS_KEY(contact, tangential_stiffness), above(0), kUnbounded, "Pa",
@@ -214,6 +217,12 @@ constexpr Parameter kParameters[] = {
          "micro friction mu during cycling, Coulomb limit mu F_n (Table I: 0.1, 0.3, 0.5)"),
     real(GS_KEY(contact, poisson_ratio), at_least(-1), below(0.5), "1",
          "Poisson ratio nu (Table I: 0.08); unused by the linear law"),
+    real(GS_KEY(contact, young_modulus), above(0), kUnbounded, "Pa",
+         "Young modulus E of grains and walls (hertz_mindlin; quartz: G = 44 GPa gives Table "
+         "I's k_n = 4 G / (1 - nu), and E = 2 G (1 + nu))"),
+    real(GS_KEY(contact, match_overlap), at_least(0), at_most(2), "Rav",
+         "hertz_mindlin: 0 = E from contact.young_modulus; > 0 = E such that the Hertz normal "
+         "stiffness of two grains of radius Rav at this overlap equals contact.normal_stiffness"),
 
     choice(GS_KEY(damping, mode), std::span<const EnumName<DampingMode>>(kDampingModes), "-",
            "\"restitution\": every pair has damping.restitution; \"coefficient\": fixed "
@@ -715,7 +724,9 @@ void check_time_step(const Config& c, const std::string& file) {
                     " s exceeds the stability limit 0.1 t_c = " + approx_text(limit) +
                     " s (t_c = " + approx_text(tc) +
                     " s = contact duration of the two smallest grains, from packing.mean_radius, "
-                    "packing.polydispersity, packing.density and contact.normal_stiffness); "
+                    "packing.polydispersity, packing.density and contact.normal_stiffness, or "
+                    "for hertz_mindlin contact.young_modulus, contact.match_overlap, "
+                    "contact.poisson_ratio and safety.max_overlap); "
                     "lower time.step or set it to 0 to use time.step_fraction");
 }
 
@@ -725,6 +736,14 @@ void check_integrator(const Config& c, const std::string& file) {
                     "\" needs the SUNDIALS integrators, which this build does not have "
                     "(configured with GS_WITH_SUNDIALS=OFF or SUNDIALS not found); install "
                     "libsundials-dev and rebuild, or use integrator.method = \"verlet\"");
+}
+
+// The ODE integrators' rate form (contact_law.hpp) exists for the linear law only.
+void check_contact_law(const Config& c, const std::string& file) {
+  if (c.contact.law == "linear" || c.integrator.method == IntegratorMethod::Verlet) return;
+  throw ConfigError(file + ": contact.law = " + toml_string(c.contact.law) + " needs integrator.method = "
+                    "\"verlet\", not \"" + integrator_name(c.integrator.method) +
+                    "\" (the SUNDIALS integrators have the linear law's rate form only)");
 }
 
 void check_cycles(const Config& c, const std::string& file) {
@@ -738,6 +757,7 @@ void check_across_keys(const Config& c, const std::string& file) {
   check_periodic_width(c, file);
   check_time_step(c, file);
   check_integrator(c, file);
+  check_contact_law(c, file);
   check_cycles(c, file);
 }
 
@@ -853,12 +873,31 @@ bool sundials_available() {
 #endif
 }
 
-double contact_time_min(const Config& c) {
-  const double r_min = c.packing.mean_radius * (1.0 - c.packing.polydispersity);
-  const double m_min = c.packing.density * std::numbers::pi * r_min * r_min;  // per thickness
-  const double m_eff = 0.5 * m_min;                                           // reduced mass
+double young_modulus_of(const Config& c) {
+  const double nu = c.contact.poisson_ratio;
+  return 2.0 * (1.0 - nu * nu) * effective_young_modulus(c);
+}
+
+double effective_young_modulus(const Config& c) {
+  const double nu = c.contact.poisson_ratio;
+  if (c.contact.match_overlap <= 0.0) return c.contact.young_modulus / (2.0 * (1.0 - nu * nu));
+  // S_n = 2 E* a, a = sqrt(R* xi_ref) = Rav sqrt(match_overlap / 2).
+  const double a = c.packing.mean_radius * std::sqrt(0.5 * c.contact.match_overlap);
+  return c.contact.normal_stiffness / (2.0 * a);
+}
+
+double contact_time(const Config& c, double r) {
+  const double m_min = c.packing.density * std::numbers::pi * r * r;  // per thickness
+  const double m_eff = 0.5 * m_min;                                   // reduced mass
   // Undamped: damping only lengthens the contact, so this is the conservative duration.
-  return std::numbers::pi * std::sqrt(m_eff / c.contact.normal_stiffness);
+  if (c.contact.law != "hertz_mindlin") return std::numbers::pi * std::sqrt(m_eff / c.contact.normal_stiffness);
+  // Hertz: the stiffest contact the overlap check lets a run reach, xi = max_overlap r, R* = r/2.
+  const double sn = 2.0 * effective_young_modulus(c) * r * std::sqrt(0.5 * c.safety.max_overlap);
+  return std::numbers::pi * std::sqrt(m_eff / sn);
+}
+
+double contact_time_min(const Config& c) {
+  return contact_time(c, c.packing.mean_radius * (1.0 - c.packing.polydispersity));
 }
 
 Config parse_config(const std::string& toml_text, const std::string& file_name) {

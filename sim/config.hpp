@@ -27,11 +27,15 @@ struct Config {
     bool operator==(const Packing&) const = default;
   } packing;
   struct Contact {
-    std::string law = "linear";       // "linear" spring-dashpot (Table I)
+    std::string law = "linear";       // "linear" spring-dashpot (Table I) or "hertz_mindlin"
     double normal_stiffness = 191.30e9;      // k_n [N/m per m of thickness] (Table I)
     double tangential_stiffness = 183.32e9;  // k_s [N/m per m of thickness] (Table I)
     double friction = 0.3;            // micro friction mu during cycling (Table I: 0.1, 0.3, 0.5)
     double poisson_ratio = 0.08;      // nu (Table I; unused by the linear law)
+    // Hertz-Mindlin (docs/CONTACT_LAWS.md): E of quartz, G = 44 GPa, E = 2 G (1 + nu); Table I's
+    // k_n = 4 G / (1 - nu) and k_s = 8 G / (2 - nu) are Mindlin's coefficients of this G.
+    double young_modulus = 95.04e9;   // E [Pa]
+    double match_overlap = 0.0;       // > 0: E such that S_n(match_overlap Rav) = k_n [Rav]
     bool operator==(const Contact&) const = default;
   } contact;
   struct Damping {
@@ -131,6 +135,17 @@ bool sundials_available();
 // Undamped contact duration of the two smallest grains, t_c = pi sqrt(m_eff / k_n) with
 // m_eff = m_min / 2 and m_min = rho pi (Rav (1 - delta))^2 (mass per unit thickness) [s].
 // The engine derives dt from it (time.step_fraction) and time.step is checked against it.
+// With contact.law = "hertz_mindlin" the stiffness grows with the overlap, and t_c is that of
+// the stiffness at the largest overlap a run accepts, safety.max_overlap x r_min
+// (docs/CONTACT_LAWS.md): pi sqrt(m_eff / S_n), S_n = 2 E* sqrt(R* xi), R* = r_min / 2.
 double contact_time_min(const Config& c);
+// The same for two grains of radius r (the engine uses the packing's smallest radius).
+double contact_time(const Config& c, double r);
+// Hertz-Mindlin's effective Young modulus E* = E / (2 (1 - nu^2)) of the run [Pa], E from
+// contact.young_modulus or, with contact.match_overlap > 0, from equal normal stiffness with
+// the linear law: 2 E* sqrt(R* xi_ref) = k_n for R* = Rav / 2, xi_ref = match_overlap Rav.
+double effective_young_modulus(const Config& c);
+// The Young modulus E that this gives [Pa].
+double young_modulus_of(const Config& c);
 
 }  // namespace gs

@@ -7,10 +7,15 @@
 // Verlet's incremental update (s += vt dt, Coulomb reset; compute_forces), and the held
 // springs of the ODE integrators, which evaluate the law at the state's springs and return
 // their rates instead (compute_forces_and_spring_rates). The policy is a template parameter,
-// so the Verlet loop has no extra branch.
+// so the Verlet loop has no extra branch. So is the contact law (contact_law.hpp or
+// hertz_mindlin.hpp): compute_forces dispatches on it once per call, and the linear path is the
+// code it was before the law became a parameter. The ODE integrators take the linear law only.
 #include <cmath>
+#include <stdexcept>
+#include <type_traits>
 
 #include "sim/contact_law.hpp"
+#include "sim/hertz_mindlin.hpp"
 #include "sim/parallel.hpp"
 #include "sim/system.hpp"
 
@@ -26,10 +31,25 @@ inline double minimum_image(double dx, double width) {
 
 enum class Springs { Increment, Held };
 
+template <class Law>
+inline constexpr bool kLinear = std::is_same_v<Law, LinearLaw>;
+
+template <class Law>
+Law law_of(const System& s);
+template <>
+inline LinearLaw law_of<LinearLaw>(const System& s) {
+  return {s.model.kn, s.model.kt, s.mu};
+}
+template <>
+inline HertzMindlinLaw law_of<HertzMindlinLaw>(const System& s) {
+  const Model& m = s.model;
+  return {m.young_eff, m.shear_eff, s.mu, m.hertz_eta, m.gamma_n0, m.gamma_t0, m.tfrac};
+}
+
 // Phase 1: the force of pair p on its grain i, from the law in contact_law.hpp. Held: the
 // spring is the ODE state's; its rate goes to r (Track pairs are finished in phase 3).
-template <Springs kSprings>
-inline void pair_force(System& s, std::size_t p, const LinearLaw& law, SpringRates* r) {
+template <Springs kSprings, class Law>
+inline void pair_force(System& s, std::size_t p, const Law& law, SpringRates* r) {
   const Grains& g = s.grains;
   PairList& pl = s.pairs;
   const std::int32_t a = pl.i[p], b = pl.j[p];
@@ -57,7 +77,11 @@ inline void pair_force(System& s, std::size_t p, const LinearLaw& law, SpringRat
   const ContactKinematics k{rsum - d, rvx * nx + rvy * ny, rvx * tx + rvy * ty};
   const PairDashpots dash{pl.gamma_n[p], pl.gamma_t[p]};
   ContactForce f;
-  if constexpr (kSprings == Springs::Increment) {
+  if constexpr (!kLinear<Law>) {
+    const double ma = g.mass[a], mb = g.mass[b];
+    const ContactBodies bodies{g.radius[a] * g.radius[b] / rsum, ma * mb / (ma + mb), pl.overlap[p]};
+    f = hertz_mindlin_step(k, law, bodies, s.model.dt, pl.spring[p]);
+  } else if constexpr (kSprings == Springs::Increment) {
     f = linear_spring_dashpot(k, law, dash, s.model.dt, pl.spring[p]);
   } else {
     f = contact_force(k, law, dash, pl.spring[p]);
@@ -85,7 +109,7 @@ struct WallResult {
 
 template <Springs kSprings>
 inline WallResult wall_force(const System& s, std::size_t k, double gap, double vw, double side,
-                             double& spring, const LinearLaw& law) {
+                             double& spring, double /*previous_overlap*/, const LinearLaw& law) {
   const Grains& g = s.grains;
   const double r = g.radius[k];
   const double overlap = r - gap;
@@ -109,13 +133,34 @@ inline WallResult wall_force(const System& s, std::size_t k, double gap, double 
   }
 }
 
+// The same wall contact under Hertz-Mindlin (Verlet only): R* = r, m* = m (a flat wall of
+// infinite mass), stiffnesses and dashpots from the overlap (hertz_mindlin.hpp).
 template <Springs kSprings>
+inline WallResult wall_force(const System& s, std::size_t k, double gap, double vw, double side,
+                             double& spring, double previous_overlap, const HertzMindlinLaw& law) {
+  static_assert(kSprings == Springs::Increment, "Hertz-Mindlin has no rate form");
+  const Grains& g = s.grains;
+  const double r = g.radius[k];
+  const double overlap = r - gap;
+  if (overlap <= 0.0) {
+    spring = 0.0;
+    return {0, 0, overlap, 0, 0, 0};
+  }
+  const double ny = side, tx = -ny;  // n = (0, ny), t = (-ny, 0)
+  const double rvx = g.vx[k] - r * g.omega[k] * tx;
+  const double rvy = g.vy[k] - vw;
+  const ContactKinematics kin{overlap, rvy * ny, rvx * tx};
+  const ContactForce f = hertz_mindlin_step(kin, law, {r, g.mass[k], previous_overlap}, s.model.dt, spring);
+  return {f.fn, f.ft, overlap, f.ft * tx, f.fn * ny, -r * f.ft};
+}
+
+template <Springs kSprings, class Law>
 void forces(System& s, SpringRates* rates) {
   Grains& g = s.grains;
   PairList& pl = s.pairs;
   WallContacts& wc = s.wall;
   const Model& md = s.model;
-  const LinearLaw law{md.kn, md.kt, s.mu};
+  const Law law = law_of<Law>(s);
   const std::size_t m = pl.size(), n = g.size();
   for (auto* v : {&wc.fn_bottom, &wc.ft_bottom, &wc.overlap_bottom, &wc.fn_top, &wc.ft_top,
                   &wc.overlap_top})
@@ -129,7 +174,7 @@ void forces(System& s, SpringRates* rates) {
     rates->top_mode.resize(n);
   }
 
-  parallel_for(m, [&](std::size_t p) { pair_force<kSprings>(s, p, law, rates); });
+  parallel_for(m, [&](std::size_t p) { pair_force<kSprings, Law>(s, p, law, rates); });
 
     const double yb = s.walls.y_bottom, yt = s.walls.y_top;
     const double vb = s.walls.v_bottom, vt = s.walls.v_top;
@@ -149,8 +194,10 @@ void forces(System& s, SpringRates* rates) {
         }
         tq -= r * pl.ft[p];  // torque -r ft on both grains of the pair
       }
-      const WallResult bot = wall_force<kSprings>(s, k, g.y[k] - yb, vb, +1.0, g.wall_spring_bottom[k], law);
-      const WallResult top = wall_force<kSprings>(s, k, yt - g.y[k], vt, -1.0, g.wall_spring_top[k], law);
+      const WallResult bot = wall_force<kSprings>(s, k, g.y[k] - yb, vb, +1.0, g.wall_spring_bottom[k],
+                                                       wc.overlap_bottom[k], law);
+      const WallResult top = wall_force<kSprings>(s, k, yt - g.y[k], vt, -1.0, g.wall_spring_top[k],
+                                                       wc.overlap_top[k], law);
       wc.fn_bottom[k] = bot.fn;
       wc.ft_bottom[k] = bot.ft;
       wc.overlap_bottom[k] = bot.overlap;
@@ -211,8 +258,19 @@ void forces(System& s, SpringRates* rates) {
 
 }  // namespace
 
-void compute_forces(System& s) { forces<Springs::Increment>(s, nullptr); }
+void compute_forces(System& s) {
+  if (s.model.law == ContactLawKind::HertzMindlin)
+    forces<Springs::Increment, HertzMindlinLaw>(s, nullptr);
+  else
+    forces<Springs::Increment, LinearLaw>(s, nullptr);
+}
 
-void compute_forces_and_spring_rates(System& s, SpringRates& r) { forces<Springs::Held>(s, &r); }
+// The rate form exists for the linear law only (config refuses the ODE integrators with
+// contact.law = "hertz_mindlin": docs/CONTACT_LAWS.md).
+void compute_forces_and_spring_rates(System& s, SpringRates& r) {
+  if (s.model.law != ContactLawKind::Linear)
+    throw std::invalid_argument("the ODE integrators support the linear contact law only");
+  forces<Springs::Held, LinearLaw>(s, &r);
+}
 
 }  // namespace gs

@@ -4,6 +4,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "sim/hertz_mindlin.hpp"
+
 namespace gs {
 
 // Clamped linear spring-dashpot collision, overlap xi(t) with xi(0)=0, xi'(0)=v0 > 0:
@@ -44,12 +46,84 @@ double damping_ratio_for_restitution(double e) {
   return 0.5 * (lo + hi);
 }
 
+// Hertz with the Tsuji dashpot, head-on: m* xi'' = -fn, fn = max(0, K xi^(3/2) + gamma_n xi'),
+// gamma_n = 2 eta sqrt(m* S_n), S_n = (3/2) K xi^(1/2). With k = K / m*, the length
+// L = (v0^2 / k)^(2/5) and the time L / v0, X = xi / L obeys
+//   X'' = -max(0, X^(3/2) + c X^(1/4) X'),  c = 2 eta sqrt(3/2),  X(0) = 0, X'(0) = 1,
+// with no parameter left: the restitution e = -X'(end) depends on eta alone, not on the impact
+// velocity nor on K and m* (Tsuji et al. 1992). The contact ends when the clamped force first
+// vanishes with X' < 0; from then on the grains separate at constant speed. Fixed-step RK4
+// (h = 1e-4 of a duration ~3.2) gives e to ~1e-6 (1e-3: 3e-6, 2e-5: 1e-7; the root of the
+// start and the linear interpolation of the crossing limit the order).
+double hertz_restitution_for_damping(double eta) {
+  if (!(eta >= 0.0)) throw std::invalid_argument("Hertz damping must be >= 0");
+  const double c = 2.0 * eta * std::sqrt(1.5);
+  const auto force = [c](double x, double v) {
+    if (x <= 0.0) return 0.0;
+    return std::fmax(0.0, x * std::sqrt(x) + c * std::sqrt(std::sqrt(x)) * v);
+  };
+  const auto unclamped = [c](double x, double v) {
+    return x <= 0.0 ? -1.0 : x * std::sqrt(x) + c * std::sqrt(std::sqrt(x)) * v;
+  };
+  const double h = 1e-4;
+  double x = 0.0, v = 1.0;
+  for (long k = 0; k < 10'000'000; ++k) {
+    const double k1x = v, k1v = -force(x, v);
+    const double k2x = v + 0.5 * h * k1v, k2v = -force(x + 0.5 * h * k1x, v + 0.5 * h * k1v);
+    const double k3x = v + 0.5 * h * k2v, k3v = -force(x + 0.5 * h * k2x, v + 0.5 * h * k2v);
+    const double k4x = v + h * k3v, k4v = -force(x + h * k3x, v + h * k3v);
+    const double xn = x + h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+    const double vn = v + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+    if (vn < 0.0 && unclamped(xn, vn) <= 0.0) {
+      // Between the last positive force and this step: interpolate the zero of the force.
+      const double f0 = unclamped(x, v), f1 = unclamped(xn, vn);
+      const double w = f0 > 0.0 ? f0 / (f0 - f1) : 0.0;
+      return -(v + w * (vn - v));
+    }
+    x = xn;
+    v = vn;
+  }
+  throw std::runtime_error("hertz_restitution_for_damping: the collision did not end");
+}
+
+double hertz_damping_for_restitution(double e) {
+  if (!(e > 0.0 && e <= 1.0)) throw std::invalid_argument("restitution must be in (0, 1]");
+  if (e == 1.0) return 0.0;
+  double lo = 0.0, hi = 0.25;
+  while (hertz_restitution_for_damping(hi) > e) {
+    lo = hi;
+    hi *= 2.0;
+    if (hi > 1e3) throw std::invalid_argument("restitution too small for the Hertz dashpot");
+  }
+  for (int k = 0; k < 60 && hi - lo > 1e-11 * hi; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (hertz_restitution_for_damping(mid) > e ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// Undamped: X'' = -X^(3/2) conserves X'^2/2 + (2/5) X^(5/2) = 1/2, so X_max = (5/4)^(2/5) and
+// T = 2 int_0^Xmax dX / sqrt(1 - (4/5) X^(5/2)) = 2 X_max int_0^1 du / sqrt(1 - u^(5/2))
+//   = 2 (5/4)^(2/5) Gamma(1 + 2/5) Gamma(1/2) / Gamma(2/5 + 1/2) = 3.2181;
+// in time units L / v0 = k^(-2/5) v0^(-1/5). (Johnson, Contact Mechanics, 1985, Sec. 11.4:
+// t = 2.87 (m*^2 / (R* E*^2 v))^(1/5) = 3.2181 (3/4)^(2/5) (...)^(1/5).)
+double hertz_duration_factor() {
+  return 2.0 * std::pow(1.25, 0.4) * std::tgamma(1.4) * std::sqrt(std::numbers::pi) / std::tgamma(0.9);
+}
+
 Model make_model(const Config& c, double smallest_radius) {
   Model m;
+  if (c.contact.law == "hertz_mindlin") {
+    m.law = ContactLawKind::HertzMindlin;
+    const double young = young_modulus_of(c), nu = c.contact.poisson_ratio;
+    m.young_eff = hertz_effective_young(young, nu);
+    m.shear_eff = hertz_effective_shear(young, nu);
+  }
   m.kn = c.contact.normal_stiffness;
   m.kt = c.contact.tangential_stiffness;
   if (c.damping.mode == DampingMode::Restitution) {
-    m.zeta = damping_ratio_for_restitution(c.damping.restitution);
+    if (m.law == ContactLawKind::HertzMindlin) m.hertz_eta = hertz_damping_for_restitution(c.damping.restitution);
+    else m.zeta = damping_ratio_for_restitution(c.damping.restitution);
     m.tfrac = c.damping.tangential_fraction;
   } else {
     m.gamma_n0 = c.damping.normal_coefficient;
@@ -60,9 +134,9 @@ Model make_model(const Config& c, double smallest_radius) {
   m.density = c.packing.density;
   m.skin = c.neighbors.skin * c.packing.mean_radius;
   // dt: a fraction of the undamped contact duration of the two smallest grains,
-  // t_c = pi sqrt(m_eff / k_n) with m_eff = m_min / 2.
-  const double m_min = c.packing.density * std::numbers::pi * smallest_radius * smallest_radius;
-  const double tc = std::numbers::pi * std::sqrt(0.5 * m_min / m.kn);
+  // t_c = pi sqrt(m_eff / k_n) with m_eff = m_min / 2 (Hertz: the stiffness at the largest
+  // overlap a run accepts, config.hpp contact_time).
+  const double tc = contact_time(c, smallest_radius);
   m.dt = c.time.step > 0.0 ? c.time.step : c.time.step_fraction * tc;
   return m;
 }

@@ -4,7 +4,11 @@
 
 namespace gs {
 
+// The contact law of a run (contact.law): sim/contact_law.hpp or sim/hertz_mindlin.hpp.
+enum class ContactLawKind { Linear, HertzMindlin };
+
 struct Model {
+  ContactLawKind law = ContactLawKind::Linear;
   double kn = 0;             // normal stiffness k_n [N/m per m] (Table I)
   double kt = 0;             // tangential stiffness k_s [N/m per m] (Table I)
   // Dashpots of a contact with effective mass m_eff [kg/m]:
@@ -19,6 +23,10 @@ struct Model {
   double skin = 0;                    // Verlet skin [m]
   double mean_radius = 0;             // Rav [m]
   double density = 0;                 // [kg/m^3]
+  // Hertz-Mindlin (sim/hertz_mindlin.hpp; docs/CONTACT_LAWS.md); unused by the linear law.
+  double young_eff = 0;               // E* [Pa]
+  double shear_eff = 0;               // G* [Pa]
+  double hertz_eta = 0;               // restitution dashpot 2 eta sqrt(m* S_n)
 };
 
 // Damping ratio zeta that gives normal restitution e for the linear spring-dashpot with the
@@ -29,6 +37,16 @@ double restitution_for_damping_ratio(double zeta);
 // Duration of that collision: time from first touch until the normal force vanishes [s],
 // for undamped angular frequency omega0 = sqrt(k_n/m_eff).
 double contact_duration(double zeta, double omega0);
+
+// Hertz-Mindlin with the Tsuji dashpot gamma_n = 2 eta sqrt(m* S_n(xi)) (sim/hertz_mindlin.hpp):
+// the eta that gives normal restitution e for the clamped law, and the restitution of eta.
+// Both are exact up to the integration of one dimensionless collision (sim/model.cpp).
+double hertz_damping_for_restitution(double e);
+double hertz_restitution_for_damping(double eta);
+// Undamped Hertz collision: duration = kHertzDurationFactor (m*/K)^(2/5) v^(-1/5) with
+// K = (4/3) E* sqrt(R*) (fn_el = K xi^(3/2)); the factor is 2 (5/4)^(2/5) Gamma(7/5)
+// Gamma(1/2) / Gamma(9/10) = 3.2181 (sim/model.cpp).
+double hertz_duration_factor();
 
 Model make_model(const Config& c, double smallest_radius);
 

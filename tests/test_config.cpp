@@ -101,8 +101,8 @@ TEST(Config, EveryKeyHasAUnitRangeAndMeaning) {
 }
 
 TEST(Config, TableCoversEveryFieldOfConfig) {
-  // Config has 40 fields (9 sections); a field without a row would never be read or written.
-  EXPECT_EQ(parameter_table().size(), 40u);
+  // Config has 42 fields (9 sections); a field without a row would never be read or written.
+  EXPECT_EQ(parameter_table().size(), 42u);
   std::set<std::string> keys;
   for (const ParameterInfo& p : parameter_table()) keys.insert(p.key);
   EXPECT_EQ(keys.size(), parameter_table().size()) << "duplicate keys";
@@ -133,7 +133,7 @@ TEST(Config, RangesFollowTheBrief) {
   EXPECT_EQ(range_of("contact.poisson_ratio"), "[-1, 0.5)");
   EXPECT_EQ(range_of("time.step_fraction"), "(0, 0.1]");
   EXPECT_EQ(range_of("damping.mode"), "one of \"restitution\", \"coefficient\"");
-  EXPECT_EQ(range_of("contact.law"), "\"linear\"");
+  EXPECT_TRUE(range_of("contact.law").starts_with("one of \"linear\", \"hertz_mindlin\"")) << range_of("contact.law");
   EXPECT_TRUE(range_of("packing.grains").starts_with("[1, 10000000]"));
   EXPECT_TRUE(range_of("loading.min_cycles").find("loading.max_cycles") != std::string::npos);
 }
