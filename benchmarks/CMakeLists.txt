@@ -6,3 +6,5 @@ target_link_libraries(bench_step PRIVATE gs_engine benchmark::benchmark)
 # LAMMPS on the same exported packing); a plain program, not a Google Benchmark.
 add_executable(bench_run bench_run.cpp)
 target_link_libraries(bench_run PRIVATE gs_engine)
+add_executable(bench_kernels bench_kernels.cpp)
+target_link_libraries(bench_kernels PRIVATE gs_engine benchmark::benchmark)

@@ -64,10 +64,10 @@ gs::Stress pair_stress(const gs::System& s) {
   for (std::size_t p = 0; p < pl.size(); ++p) {
     if (pl.overlap[p] <= 0.0) continue;
     const double d = s.grains.radius[pl.i[p]] + s.grains.radius[pl.j[p]] - pl.overlap[p];
-    out.xx += pl.fx[p] * d * pl.nx[p];
-    out.yy += pl.fy[p] * d * pl.ny[p];
-    out.xy += pl.fx[p] * d * pl.ny[p];
-    out.yx += pl.fy[p] * d * pl.nx[p];
+    out.xx += gs::pair_fx(pl, p) * d * pl.nx[p];
+    out.yy += gs::pair_fy(pl, p) * d * pl.ny[p];
+    out.xy += gs::pair_fx(pl, p) * d * pl.ny[p];
+    out.yx += gs::pair_fy(pl, p) * d * pl.nx[p];
   }
   const double area = s.walls.width * s.walls.gap();
   out.xx /= area, out.yy /= area, out.xy /= area, out.yx /= area;

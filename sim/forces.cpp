@@ -1,15 +1,21 @@
-// Contact forces. Two phases so that threads never write the same memory and every sum runs
-// in one fixed order: (1) each pair computes its own force (pure, parallel over pairs);
-// (2) each grain gathers its pairs in list order, then its wall contact, then the background
-// drag (parallel over grains). Any thread count gives the same bits.
+// Contact forces, in the fixed summation order of the step plan (system.hpp, StepPlan), so any
+// thread count gives the same bits:
+//   phase A (per tile, tiles in parallel): each pair of the tile computes its force (a
+//     branch-free loop over chunks of pairs, which the compiler vectorises), and the pairs
+//     with both grains in the tile are added to both grains at once, in list order;
+//   phase B (per tile): the tile's grains add their pairs shared with other tiles (computed in
+//     phase A) in list order, then their walls (wall candidates only), then the background drag;
+//     in the step loop also the second half kick.
+// A listed pair that is apart adds exactly +0.0 (and keeps spring 0), which changes no sum.
 //
-// Two spring policies share every line of kinematics and the one law of contact_law.hpp:
-// Verlet's incremental update (s += vt dt, Coulomb reset; compute_forces), and the held
-// springs of the ODE integrators, which evaluate the law at the state's springs and return
-// their rates instead (compute_forces_and_spring_rates). The policy is a template parameter,
-// so the Verlet loop has no extra branch. So is the contact law (contact_law.hpp or
-// hertz_mindlin.hpp): compute_forces dispatches on it once per call, and the linear path is the
-// code it was before the law became a parameter. The ODE integrators take the linear law only.
+// Two spring policies share the law of contact_law.hpp: Verlet's incremental update (s += vt
+// dt, Coulomb reset; compute_forces, the kernels above), and the held springs of the ODE
+// integrators, which evaluate the law at the state's springs and return their rates instead
+// (compute_forces_and_spring_rates: the validation path, written for clarity, not speed).
+// The contact law is a template parameter (contact_law.hpp or hertz_mindlin.hpp), dispatched
+// once per call: the linear law has the vectorised pair kernel, Hertz-Mindlin a scalar one with
+// the same outputs. The ODE integrators take the linear law only.
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <type_traits>
@@ -31,76 +37,10 @@ inline double minimum_image(double dx, double width) {
 
 enum class Springs { Increment, Held };
 
-template <class Law>
-inline constexpr bool kLinear = std::is_same_v<Law, LinearLaw>;
-
-template <class Law>
-Law law_of(const System& s);
-template <>
-inline LinearLaw law_of<LinearLaw>(const System& s) {
-  return {s.model.kn, s.model.kt, s.mu};
-}
-template <>
-inline HertzMindlinLaw law_of<HertzMindlinLaw>(const System& s) {
-  const Model& m = s.model;
-  return {m.young_eff, m.shear_eff, s.mu, m.hertz_eta, m.gamma_n0, m.gamma_t0, m.tfrac};
-}
-
-// Phase 1: the force of pair p on its grain i, from the law in contact_law.hpp. Held: the
-// spring is the ODE state's; its rate goes to r (Track pairs are finished in phase 3).
-template <Springs kSprings, class Law>
-inline void pair_force(System& s, std::size_t p, const Law& law, SpringRates* r) {
-  const Grains& g = s.grains;
-  PairList& pl = s.pairs;
-  const std::int32_t a = pl.i[p], b = pl.j[p];
-  const double dx = minimum_image(g.x[a] - g.x[b], s.walls.width);
-  const double dy = g.y[a] - g.y[b];
-  const double d2 = dx * dx + dy * dy;
-  const double rsum = g.radius[a] + g.radius[b];
-  if (d2 >= rsum * rsum) {  // apart: no force, history erased
-    pl.spring[p] = 0.0;
-    pl.fn[p] = pl.ft[p] = pl.fx[p] = pl.fy[p] = 0.0;
-    pl.overlap[p] = rsum - std::sqrt(d2);
-    if constexpr (kSprings == Springs::Held) {
-      r->pair[p] = 0.0;
-      r->pair_mode[p] = static_cast<std::uint8_t>(SpringMode::Stick);
-    }
-    return;
-  }
-  const double d = std::sqrt(d2);
-  const double nx = dx / d, ny = dy / d;  // from j to i
-  const double tx = -ny, ty = nx;
-  // Relative velocity of the contact points: v_i - v_j - (r_i w_i + r_j w_j) t.
-  const double spin = g.radius[a] * g.omega[a] + g.radius[b] * g.omega[b];
-  const double rvx = g.vx[a] - g.vx[b] - spin * tx;
-  const double rvy = g.vy[a] - g.vy[b] - spin * ty;
-  const ContactKinematics k{rsum - d, rvx * nx + rvy * ny, rvx * tx + rvy * ty};
-  const PairDashpots dash{pl.gamma_n[p], pl.gamma_t[p]};
-  ContactForce f;
-  if constexpr (!kLinear<Law>) {
-    const double ma = g.mass[a], mb = g.mass[b];
-    const ContactBodies bodies{g.radius[a] * g.radius[b] / rsum, ma * mb / (ma + mb), pl.overlap[p]};
-    f = hertz_mindlin_step(k, law, bodies, s.model.dt, pl.spring[p]);
-  } else if constexpr (kSprings == Springs::Increment) {
-    f = linear_spring_dashpot(k, law, dash, s.model.dt, pl.spring[p]);
-  } else {
-    f = contact_force(k, law, dash, pl.spring[p]);
-    r->pair[p] = k.vt;  // Track pairs: replaced in phase 3
-    r->pair_mode[p] = static_cast<std::uint8_t>(spring_mode(f, law, pl.spring[p]));
-  }
-  pl.fn[p] = f.fn;
-  pl.ft[p] = f.ft;
-  pl.nx[p] = nx;
-  pl.ny[p] = ny;
-  pl.overlap[p] = k.overlap;
-  pl.fx[p] = f.fn * nx + f.ft * tx;
-  pl.fy[p] = f.fn * ny + f.ft * ty;
-}
-
 // A grain against a flat wall moving with velocity (0, vw). n = (0, side): +1 for the bottom
 // wall (pushing up), -1 for the top. Same law, with the wall as an infinite mass.
 // Held: vt, vn and the dashpots for the spring rate, which is vt unless the spring tracks the
-// Coulomb limit; then it needs dfn/dt, known once the grain's acceleration is (forces()).
+// Coulomb limit; then it needs dfn/dt, known once the grain's acceleration is (forces_held()).
 struct WallResult {
   double fn, ft, overlap, fx, fy, torque;
   double vt = 0.0, vn = 0.0, gamma_n = 0.0, gamma_t = 0.0;
@@ -154,123 +94,411 @@ inline WallResult wall_force(const System& s, std::size_t k, double gap, double 
   return {f.fn, f.ft, overlap, f.ft * tx, f.fn * ny, -r * f.ft};
 }
 
-template <Springs kSprings, class Law>
-void forces(System& s, SpringRates* rates) {
+// ---------------------------------------------------------------------------------------------
+// Verlet's kernels.
+
+// Pairs per chunk of phase A: the chunk's forces wait in three small buffers (6 KiB, in L1)
+// between the vectorised force loop and the serial scatter.
+constexpr std::size_t kChunk = 256;
+
+// The scalars of the pair kernel (the arrays are its parameters: GCC honours __restrict on
+// parameters, which lets it vectorise the indexed loads).
+struct PairLaw {
+  double width, kn, kt, mu, dt, gamma_n0, gamma_t0, tfrac;
+};
+
+// The kernels are compiled for the baseline x86-64 and for x86-64-v3 (AVX2) and -v4 (AVX-512),
+// picked at load time by the CPU (GCC's function multi-versioning). -ffp-contract=off holds
+// for every version and IEEE +, -, *, / and sqrt round the same in every vector width, so the
+// versions give the same bits (docs/DETERMINISM.md); only the speed differs.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(GS_NO_MULTIVERSIONING)
+#define GS_KERNEL __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
+#else
+#define GS_KERNEL
+#endif
+
+// Pairs [p0, p1): kinematics, the law of contact_law.hpp (linear_spring_dashpot, written with
+// selects instead of branches: the same operations in the same order for pairs in contact),
+// the per-pair results, and the force on i and the tangential force into the chunk buffers.
+GS_KERNEL void pair_chunk(const std::int32_t* __restrict I, const std::int32_t* __restrict J,
+                          const double* __restrict X, const double* __restrict Y, const double* __restrict VX,
+                          const double* __restrict VY, const double* __restrict OM, const double* __restrict R,
+                          const double* __restrict CRIT, double* __restrict SPRING, double* __restrict FN,
+                          double* __restrict FT, double* __restrict NX, double* __restrict NY,
+                          double* __restrict OV, const PairLaw k, std::size_t p0, std::size_t p1,
+                          double* __restrict bfx, double* __restrict bfy, double* __restrict bft) {
+  const double W = k.width, hw = 0.5 * k.width;
+  const double kn = k.kn, kt = k.kt, mu = k.mu, dt = k.dt;
+  const double gn0 = k.gamma_n0, gt0 = k.gamma_t0, tfrac = k.tfrac;
+  const std::size_t len = p1 - p0;
+  for (std::size_t q = 0; q < len; ++q) {
+    const std::size_t p = p0 + q;
+    const std::int32_t a = I[p], b = J[p];
+    double dx = X[a] - X[b];
+    dx = dx > hw ? dx - W : dx;  // periodic minimum image
+    dx = dx < -hw ? dx + W : dx;
+    const double dy = Y[a] - Y[b];
+    const double ra = R[a], rb = R[b];
+    const double d = std::sqrt(dx * dx + dy * dy);
+    const double nx = dx / d, ny = dy / d;  // from j to i; t = (-ny, nx)
+    // Relative velocity of the contact points: v_i - v_j - (r_i w_i + r_j w_j) t.
+    const double spin = ra * OM[a] + rb * OM[b];
+    const double rvx = VX[a] - VX[b] - spin * -ny;
+    const double rvy = VY[a] - VY[b] - spin * nx;
+    const double ov = (ra + rb) - d;
+    const double vn = rvx * nx + rvy * ny;
+    const double vt = rvx * -ny + rvy * nx;
+    const double cr = CRIT[p];
+    const double gn = gn0 + cr, gt = gt0 + tfrac * cr;
+    // linear_spring_dashpot: s += vt dt; fn = max(0, kn xi - gn vn); ft* = -kt s - gt vt;
+    // Coulomb: |ft*| > mu fn -> ft = mu fn sign(ft*), s = -ft / kt. Apart: all zero.
+    const bool touching = ov > 0.0;
+    double s = SPRING[p] + vt * dt;
+    double fn = kn * ov - gn * vn;
+    fn = fn > 0.0 ? fn : 0.0;
+    double ft = -kt * s - gt * vt;
+    const double limit = mu * fn;
+    const bool sliding = std::fabs(ft) > limit;
+    ft = sliding ? std::copysign(limit, ft) : ft;
+    s = sliding ? -ft / kt : s;
+    fn = touching ? fn : 0.0;
+    ft = touching ? ft : 0.0;
+    s = touching ? s : 0.0;
+    SPRING[p] = s;
+    FN[p] = fn;
+    FT[p] = ft;
+    NX[p] = nx;
+    NY[p] = ny;
+    OV[p] = ov;
+    // pair_fx / pair_fy (system.hpp): the same expressions.
+    bfx[q] = fn * nx + ft * -ny;
+    bfy[q] = fn * ny + ft * nx;
+    bft[q] = ft;
+  }
+}
+
+// The same outputs under Hertz-Mindlin (scalar): the law needs the pair's previous overlap,
+// its R* and m* (hertz_mindlin.hpp). Apart pairs: no force, history erased.
+void pair_chunk_hertz(System& s, const HertzMindlinLaw& law, std::size_t p0, std::size_t p1, double* __restrict bfx,
+                      double* __restrict bfy, double* __restrict bft) {
+  const Grains& g = s.grains;
+  PairList& pl = s.pairs;
+  for (std::size_t p = p0; p < p1; ++p) {
+    const std::size_t q = p - p0;
+    const std::int32_t a = pl.i[p], b = pl.j[p];
+    const double dx = minimum_image(g.x[a] - g.x[b], s.walls.width);
+    const double dy = g.y[a] - g.y[b];
+    const double d2 = dx * dx + dy * dy;
+    const double rsum = g.radius[a] + g.radius[b];
+    if (d2 >= rsum * rsum) {
+      pl.spring[p] = 0.0;
+      pl.fn[p] = pl.ft[p] = 0.0;
+      pl.overlap[p] = rsum - std::sqrt(d2);
+      bfx[q] = bfy[q] = bft[q] = 0.0;
+      continue;
+    }
+    const double d = std::sqrt(d2);
+    const double nx = dx / d, ny = dy / d;  // from j to i
+    const double tx = -ny, ty = nx;
+    const double spin = g.radius[a] * g.omega[a] + g.radius[b] * g.omega[b];
+    const double rvx = g.vx[a] - g.vx[b] - spin * tx;
+    const double rvy = g.vy[a] - g.vy[b] - spin * ty;
+    const ContactKinematics k{rsum - d, rvx * nx + rvy * ny, rvx * tx + rvy * ty};
+    const double ma = g.mass[a], mb = g.mass[b];
+    const ContactBodies bodies{g.radius[a] * g.radius[b] / rsum, ma * mb / (ma + mb), pl.overlap[p]};
+    const ContactForce f = hertz_mindlin_step(k, law, bodies, s.model.dt, pl.spring[p]);
+    pl.fn[p] = f.fn;
+    pl.ft[p] = f.ft;
+    pl.nx[p] = nx;
+    pl.ny[p] = ny;
+    pl.overlap[p] = k.overlap;
+    bfx[q] = f.fn * nx + f.ft * tx;
+    bfy[q] = f.fn * ny + f.ft * ty;
+    bft[q] = f.ft;
+  }
+}
+
+// Velocity Verlet's second half kick of grains [k0, k1) with the forces just computed.
+GS_KERNEL void half_kick(double* __restrict vx, double* __restrict vy, double* __restrict om,
+                         const double* __restrict fx, const double* __restrict fy, const double* __restrict tq,
+                         const double* __restrict m, const double* __restrict in, std::size_t k0, std::size_t k1,
+                         double half) {
+  for (std::size_t k = k0; k < k1; ++k) {
+    vx[k] += half * fx[k] / m[k];
+    vy[k] += half * fy[k] / m[k];
+    om[k] += half * tq[k] / in[k];
+  }
+}
+
+// Phase A of tile t: its pairs' forces, and the sums over the pairs inside the tile.
+template <class Law>
+void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t t) {
+  Grains& g = s.grains;
+  const StepPlan& plan = s.plan;
+  const std::size_t k0 = t * plan.tile, k1 = std::min(g.size(), k0 + plan.tile);
+  double* __restrict fx = g.fx.data();
+  double* __restrict fy = g.fy.data();
+  double* __restrict tq = g.torque.data();
+  const double* __restrict r = g.radius.data();
+  std::fill(fx + k0, fx + k1, 0.0);
+  std::fill(fy + k0, fy + k1, 0.0);
+  std::fill(tq + k0, tq + k1, 0.0);
+  const std::int32_t* I = s.pairs.i.data();
+  const std::int32_t* J = s.pairs.j.data();
+  const auto end = static_cast<std::int32_t>(k1);
+  alignas(64) double bfx[kChunk], bfy[kChunk], bft[kChunk];
+  const auto p_end = static_cast<std::size_t>(plan.pair_start[t + 1]);
+  for (auto p0 = static_cast<std::size_t>(plan.pair_start[t]); p0 < p_end; p0 += kChunk) {
+    const std::size_t p1 = std::min(p_end, p0 + kChunk);
+    PairList& pl = s.pairs;
+    if constexpr (std::is_same_v<Law, LinearLaw>) {
+      pair_chunk(I, J, g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), g.omega.data(), r, pl.crit.data(),
+                 pl.spring.data(), pl.fn.data(), pl.ft.data(), pl.nx.data(), pl.ny.data(), pl.overlap.data(),
+                 pair_law, p0, p1, bfx, bfy, bft);
+    } else {
+      pair_chunk_hertz(s, law, p0, p1, bfx, bfy, bft);
+    }
+    // The list is sorted by i: grain i's sum stays in registers over its run of pairs (the
+    // same additions in the same order as one at a time through memory, without the chain of
+    // store-to-load forwarding); each j is distinct within a run.
+    for (std::size_t p = p0; p < p1;) {
+      const std::int32_t a = I[p];
+      double ax = fx[a], ay = fy[a], at = tq[a];
+      const double ra = r[a];
+      for (; p < p1 && I[p] == a; ++p) {
+        const std::int32_t b = J[p];
+        if (b >= end) continue;  // shared with a later tile: phase B
+        const std::size_t q = p - p0;
+        ax += bfx[q];
+        ay += bfy[q];
+        at -= ra * bft[q];  // torque -r ft on both grains of the pair
+        fx[b] -= bfx[q];
+        fy[b] -= bfy[q];
+        tq[b] -= r[b] * bft[q];
+      }
+      fx[a] = ax;
+      fy[a] = ay;
+      tq[a] = at;
+    }
+  }
+}
+
+// Phase B of tile t: shared pairs, walls, background drag, and (kick) the second half kick.
+template <class Law>
+void tile_finish(System& s, const Law& law, std::size_t t, bool kick) {
+  Grains& g = s.grains;
+  const PairList& pl = s.pairs;
+  const StepPlan& plan = s.plan;
+  const Model& md = s.model;
+  WallContacts& wc = s.wall;
+  const std::size_t k0 = t * plan.tile, k1 = std::min(g.size(), k0 + plan.tile);
+  for (std::int32_t q = plan.cross_start[t]; q < plan.cross_start[t + 1]; ++q) {
+    const std::int32_t e = plan.cross[static_cast<std::size_t>(q)];
+    const auto p = static_cast<std::size_t>(e >> 1);
+    const auto k = static_cast<std::size_t>((e & 1) ? pl.j[p] : pl.i[p]);
+    if (e & 1) {  // this grain is j: opposite force
+      g.fx[k] -= pair_fx(pl, p);
+      g.fy[k] -= pair_fy(pl, p);
+    } else {
+      g.fx[k] += pair_fx(pl, p);
+      g.fy[k] += pair_fy(pl, p);
+    }
+    g.torque[k] -= g.radius[k] * pl.ft[p];
+  }
+  const double yb = s.walls.y_bottom, yt = s.walls.y_top;
+  const double vb = s.walls.v_bottom, vt = s.walls.v_top;
+  for (std::int32_t q = plan.wall_start[t]; q < plan.wall_start[t + 1]; ++q) {
+    const auto k = static_cast<std::size_t>(plan.wall_grains[static_cast<std::size_t>(q)]);
+    const WallResult bot = wall_force<Springs::Increment>(s, k, g.y[k] - yb, vb, +1.0, g.wall_spring_bottom[k],
+                                                          wc.overlap_bottom[k], law);
+    const WallResult top = wall_force<Springs::Increment>(s, k, yt - g.y[k], vt, -1.0, g.wall_spring_top[k],
+                                                          wc.overlap_top[k], law);
+    wc.fn_bottom[k] = bot.fn;
+    wc.ft_bottom[k] = bot.ft;
+    wc.overlap_bottom[k] = bot.overlap;
+    wc.fn_top[k] = top.fn;
+    wc.ft_top[k] = top.ft;
+    wc.overlap_top[k] = top.overlap;
+    g.fx[k] += bot.fx + top.fx;
+    g.fy[k] += bot.fy + top.fy;
+    g.torque[k] += bot.torque + top.torque;
+  }
+  if (md.background > 0.0) {
+    // Drag towards the affine field of the walls' motion: v_aff = (0, vb + (y-yb)/H (vt-vb)).
+    const double H = s.walls.gap();
+    for (std::size_t k = k0; k < k1; ++k) {
+      const double vaff = vb + (g.y[k] - yb) / H * (vt - vb);
+      g.fx[k] -= md.background * g.mass[k] * g.vx[k];
+      g.fy[k] -= md.background * g.mass[k] * (g.vy[k] - vaff);
+      g.torque[k] -= md.background * g.inertia[k] * g.omega[k];
+    }
+  }
+  if (kick)
+    half_kick(g.vx.data(), g.vy.data(), g.omega.data(), g.fx.data(), g.fy.data(), g.torque.data(), g.mass.data(),
+              g.inertia.data(), k0, k1, 0.5 * md.dt);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The held-spring path of the ODE integrators: each pair's law in parallel (own slots only),
+// then one serial scatter in list order, then walls and drag per grain, then the rates.
+
+inline void pair_force_held(System& s, std::size_t p, const LinearLaw& law, SpringRates* r) {
+  const Grains& g = s.grains;
+  PairList& pl = s.pairs;
+  const std::int32_t a = pl.i[p], b = pl.j[p];
+  const double dx = minimum_image(g.x[a] - g.x[b], s.walls.width);
+  const double dy = g.y[a] - g.y[b];
+  const double d2 = dx * dx + dy * dy;
+  const double rsum = g.radius[a] + g.radius[b];
+  if (d2 >= rsum * rsum) {  // apart: no force, history erased
+    pl.spring[p] = 0.0;
+    pl.fn[p] = pl.ft[p] = 0.0;
+    pl.overlap[p] = rsum - std::sqrt(d2);
+    r->pair[p] = 0.0;
+    r->pair_mode[p] = static_cast<std::uint8_t>(SpringMode::Stick);
+    return;
+  }
+  const double d = std::sqrt(d2);
+  const double nx = dx / d, ny = dy / d;  // from j to i
+  const double tx = -ny, ty = nx;
+  // Relative velocity of the contact points: v_i - v_j - (r_i w_i + r_j w_j) t.
+  const double spin = g.radius[a] * g.omega[a] + g.radius[b] * g.omega[b];
+  const double rvx = g.vx[a] - g.vx[b] - spin * tx;
+  const double rvy = g.vy[a] - g.vy[b] - spin * ty;
+  const ContactKinematics k{rsum - d, rvx * nx + rvy * ny, rvx * tx + rvy * ty};
+  const PairDashpots dash{pair_gamma_n(s.model, pl, p), pair_gamma_t(s.model, pl, p)};
+  const ContactForce f = contact_force(k, law, dash, pl.spring[p]);
+  r->pair[p] = k.vt;  // Track pairs: replaced in phase 3
+  r->pair_mode[p] = static_cast<std::uint8_t>(spring_mode(f, law, pl.spring[p]));
+  pl.fn[p] = f.fn;
+  pl.ft[p] = f.ft;
+  pl.nx[p] = nx;
+  pl.ny[p] = ny;
+  pl.overlap[p] = k.overlap;
+}
+
+void forces_held(System& s, SpringRates* rates) {
   Grains& g = s.grains;
   PairList& pl = s.pairs;
   WallContacts& wc = s.wall;
   const Model& md = s.model;
-  const Law law = law_of<Law>(s);
+  const LinearLaw law{md.kn, md.kt, s.mu};
   const std::size_t m = pl.size(), n = g.size();
-  for (auto* v : {&wc.fn_bottom, &wc.ft_bottom, &wc.overlap_bottom, &wc.fn_top, &wc.ft_top,
-                  &wc.overlap_top})
+  for (auto* v : {&wc.fn_bottom, &wc.ft_bottom, &wc.overlap_bottom, &wc.fn_top, &wc.ft_top, &wc.overlap_top})
     if (v->size() != n) v->assign(n, 0.0);
-  if constexpr (kSprings == Springs::Held) {
-    rates->pair.resize(m);
-    rates->pair_mode.resize(m);
-    rates->bottom.resize(n);
-    rates->top.resize(n);
-    rates->bottom_mode.resize(n);
-    rates->top_mode.resize(n);
+  rates->pair.resize(m);
+  rates->pair_mode.resize(m);
+  rates->bottom.resize(n);
+  rates->top.resize(n);
+  rates->bottom_mode.resize(n);
+  rates->top_mode.resize(n);
+
+  parallel_for(m, [&](std::size_t p) { pair_force_held(s, p, law, rates); });
+  std::fill(g.fx.begin(), g.fx.end(), 0.0);
+  std::fill(g.fy.begin(), g.fy.end(), 0.0);
+  std::fill(g.torque.begin(), g.torque.end(), 0.0);
+  for (std::size_t p = 0; p < m; ++p) {
+    if (!(pl.overlap[p] > 0.0)) continue;  // apart: adds nothing
+    const std::int32_t a = pl.i[p], b = pl.j[p];
+    const double fx = pair_fx(pl, p), fy = pair_fy(pl, p);
+    g.fx[a] += fx;
+    g.fy[a] += fy;
+    g.torque[a] -= g.radius[a] * pl.ft[p];
+    g.fx[b] -= fx;
+    g.fy[b] -= fy;
+    g.torque[b] -= g.radius[b] * pl.ft[p];
   }
 
-  parallel_for(m, [&](std::size_t p) { pair_force<kSprings, Law>(s, p, law, rates); });
+  const double yb = s.walls.y_bottom, yt = s.walls.y_top;
+  const double vb = s.walls.v_bottom, vt = s.walls.v_top;
+  const double H = s.walls.gap();
+  parallel_for(n, [&](std::size_t k) {
+    const WallResult bot = wall_force<Springs::Held>(s, k, g.y[k] - yb, vb, +1.0, g.wall_spring_bottom[k],
+                                                     wc.overlap_bottom[k], law);
+    const WallResult top = wall_force<Springs::Held>(s, k, yt - g.y[k], vt, -1.0, g.wall_spring_top[k],
+                                                     wc.overlap_top[k], law);
+    wc.fn_bottom[k] = bot.fn;
+    wc.ft_bottom[k] = bot.ft;
+    wc.overlap_bottom[k] = bot.overlap;
+    wc.fn_top[k] = top.fn;
+    wc.ft_top[k] = top.ft;
+    wc.overlap_top[k] = top.overlap;
+    double fx = g.fx[k] + (bot.fx + top.fx);
+    double fy = g.fy[k] + (bot.fy + top.fy);
+    double tq = g.torque[k] + (bot.torque + top.torque);
+    if (md.background > 0.0) {
+      // Drag towards the affine field of the walls' motion: v_aff = (0, vb + (y-yb)/H (vt-vb)).
+      const double vaff = vb + (g.y[k] - yb) / H * (vt - vb);
+      fx -= md.background * g.mass[k] * g.vx[k];
+      fy -= md.background * g.mass[k] * (g.vy[k] - vaff);
+      tq -= md.background * g.inertia[k] * g.omega[k];
+    }
+    g.fx[k] = fx;
+    g.fy[k] = fy;
+    g.torque[k] = tq;
+    // Wall springs that track the Coulomb limit: n = (0, side), the wall moves at constant
+    // velocity, so dvn/dt = a_y side and dfn/dt = -kn vn - gamma_n a_y side (fn > 0).
+    const double ay = fy / g.mass[k];
+    const auto rate = [&](const WallResult& w, double side) {
+      if (w.mode != SpringMode::Track) return w.vt;
+      const double fn_rate = w.fn > 0.0 ? -md.kn * w.vn - w.gamma_n * ay * side : 0.0;
+      return tracking_spring_rate({w.fn, w.ft, true}, law, w.gamma_t, w.vt, fn_rate);
+    };
+    rates->bottom[k] = rate(bot, +1.0);
+    rates->top[k] = rate(top, -1.0);
+    rates->bottom_mode[k] = static_cast<std::uint8_t>(bot.mode);
+    rates->top_mode[k] = static_cast<std::uint8_t>(top.mode);
+  });
 
-    const double yb = s.walls.y_bottom, yt = s.walls.y_top;
-    const double vb = s.walls.v_bottom, vt = s.walls.v_top;
-    const double H = s.walls.gap();
-    parallel_for(n, [&](std::size_t k) {
-      double fx = 0.0, fy = 0.0, tq = 0.0;
-      const double r = g.radius[k];
-      for (std::int32_t q = pl.start[k]; q < pl.start[k + 1]; ++q) {
-        const std::int32_t e = pl.entry[q];
-        const std::size_t p = static_cast<std::size_t>(e >> 1);
-        if (e & 1) {  // this grain is j: opposite force
-          fx -= pl.fx[p];
-          fy -= pl.fy[p];
-        } else {
-          fx += pl.fx[p];
-          fy += pl.fy[p];
-        }
-        tq -= r * pl.ft[p];  // torque -r ft on both grains of the pair
-      }
-      const WallResult bot = wall_force<kSprings>(s, k, g.y[k] - yb, vb, +1.0, g.wall_spring_bottom[k],
-                                                       wc.overlap_bottom[k], law);
-      const WallResult top = wall_force<kSprings>(s, k, yt - g.y[k], vt, -1.0, g.wall_spring_top[k],
-                                                       wc.overlap_top[k], law);
-      wc.fn_bottom[k] = bot.fn;
-      wc.ft_bottom[k] = bot.ft;
-      wc.overlap_bottom[k] = bot.overlap;
-      wc.fn_top[k] = top.fn;
-      wc.ft_top[k] = top.ft;
-      wc.overlap_top[k] = top.overlap;
-      fx += bot.fx + top.fx;
-      fy += bot.fy + top.fy;
-      tq += bot.torque + top.torque;
-      if (md.background > 0.0) {
-        // Drag towards the affine field of the walls' motion: v_aff = (0, vb + (y-yb)/H (vt-vb)).
-        const double vaff = vb + (g.y[k] - yb) / H * (vt - vb);
-        fx -= md.background * g.mass[k] * g.vx[k];
-        fy -= md.background * g.mass[k] * (g.vy[k] - vaff);
-        tq -= md.background * g.inertia[k] * g.omega[k];
-      }
-      g.fx[k] = fx;
-      g.fy[k] = fy;
-      g.torque[k] = tq;
-      if constexpr (kSprings == Springs::Held) {
-        // Wall springs that track the Coulomb limit: n = (0, side), the wall moves at constant
-        // velocity, so dvn/dt = a_y side and dfn/dt = -kn vn - gamma_n a_y side (fn > 0).
-        const double ay = fy / g.mass[k];
-        const auto rate = [&](const WallResult& w, double side) {
-          if (w.mode != SpringMode::Track) return w.vt;
-          const double fn_rate = w.fn > 0.0 ? -md.kn * w.vn - w.gamma_n * ay * side : 0.0;
-          return tracking_spring_rate({w.fn, w.ft, true}, law, w.gamma_t, w.vt, fn_rate);
-        };
-        rates->bottom[k] = rate(bot, +1.0);
-        rates->top[k] = rate(top, -1.0);
-        rates->bottom_mode[k] = static_cast<std::uint8_t>(bot.mode);
-        rates->top_mode[k] = static_cast<std::uint8_t>(top.mode);
-      }
-    });
+  // Phase 3: pair springs that track the Coulomb limit, from the normal-force rate
+  // dfn/dt = kn dxi/dt - gamma_n dvn/dt (fn > 0), with dxi/dt = -vn and, for n = (x_i - x_j)/d,
+  // dvn/dt = a_rel . n + v_rel . dn/dt = a_rel . n + (v_rel . t)^2 / d.
+  parallel_for(m, [&](std::size_t p) {
+    if (rates->pair_mode[p] != static_cast<std::uint8_t>(SpringMode::Track)) return;
+    double fn_rate = 0.0;
+    if (pl.fn[p] > 0.0) {
+      const std::int32_t a = pl.i[p], b = pl.j[p];
+      const double nx = pl.nx[p], ny = pl.ny[p], tx = -ny, ty = nx;
+      const double d = g.radius[a] + g.radius[b] - pl.overlap[p];
+      const double dvx = g.vx[a] - g.vx[b], dvy = g.vy[a] - g.vy[b];
+      const double dax = g.fx[a] / g.mass[a] - g.fx[b] / g.mass[b];
+      const double day = g.fy[a] / g.mass[a] - g.fy[b] / g.mass[b];
+      const double vn = dvx * nx + dvy * ny, vtc = dvx * tx + dvy * ty;
+      const double dvn = dax * nx + day * ny + vtc * vtc / d;
+      fn_rate = -md.kn * vn - pair_gamma_n(md, pl, p) * dvn;
+    }
+    rates->pair[p] = tracking_spring_rate({pl.fn[p], pl.ft[p], true}, law, pair_gamma_t(md, pl, p), rates->pair[p], fn_rate);
+  });
+}
 
-  if constexpr (kSprings == Springs::Held) {
-    // Phase 3: pair springs that track the Coulomb limit, from the normal-force rate
-    // dfn/dt = kn dxi/dt - gamma_n dvn/dt (fn > 0), with dxi/dt = -vn and, for n = (x_i - x_j)/d,
-    // dvn/dt = a_rel . n + v_rel . dn/dt = a_rel . n + (v_rel . t)^2 / d.
-    parallel_for(m, [&](std::size_t p) {
-      if (rates->pair_mode[p] != static_cast<std::uint8_t>(SpringMode::Track)) return;
-      double fn_rate = 0.0;
-      if (pl.fn[p] > 0.0) {
-        const std::int32_t a = pl.i[p], b = pl.j[p];
-        const double nx = pl.nx[p], ny = pl.ny[p], tx = -ny, ty = nx;
-        const double d = g.radius[a] + g.radius[b] - pl.overlap[p];
-        const double dvx = g.vx[a] - g.vx[b], dvy = g.vy[a] - g.vy[b];
-        const double dax = g.fx[a] / g.mass[a] - g.fx[b] / g.mass[b];
-        const double day = g.fy[a] / g.mass[a] - g.fy[b] / g.mass[b];
-        const double vn = dvx * nx + dvy * ny, vtc = dvx * tx + dvy * ty;
-        const double dvn = dax * nx + day * ny + vtc * vtc / d;
-        fn_rate = -md.kn * vn - pl.gamma_n[p] * dvn;
-      }
-      rates->pair[p] = tracking_spring_rate({pl.fn[p], pl.ft[p], true}, law, pl.gamma_t[p], rates->pair[p], fn_rate);
-    });
-  }
+template <class Law>
+void verlet_forces_with(System& s, const Law& law, bool kick) {
+  const Model& md = s.model;
+  const PairLaw pair_law{s.walls.width, md.kn, md.kt, s.mu, md.dt, md.gamma_n0, md.gamma_t0, md.tfrac};
+  const std::size_t tiles = s.plan.tiles(), n = s.grains.size();
+  parallel_tiles(tiles, n, [&](std::size_t t) { tile_pairs(s, law, pair_law, t); });
+  parallel_tiles(tiles, n, [&](std::size_t t) { tile_finish(s, law, t, kick); });
 }
 
 }  // namespace
 
-void compute_forces(System& s) {
-  if (s.model.law == ContactLawKind::HertzMindlin)
-    forces<Springs::Increment, HertzMindlinLaw>(s, nullptr);
+void verlet_forces(System& s, bool kick) {
+  const Model& m = s.model;
+  if (m.law == ContactLawKind::HertzMindlin)
+    verlet_forces_with(s, HertzMindlinLaw{m.young_eff, m.shear_eff, s.mu, m.hertz_eta, m.gamma_n0, m.gamma_t0, m.tfrac}, kick);
   else
-    forces<Springs::Increment, LinearLaw>(s, nullptr);
+    verlet_forces_with(s, LinearLaw{m.kn, m.kt, s.mu}, kick);
 }
+
+void compute_forces(System& s) { verlet_forces(s, false); }
 
 // The rate form exists for the linear law only (config refuses the ODE integrators with
 // contact.law = "hertz_mindlin": docs/CONTACT_LAWS.md).
 void compute_forces_and_spring_rates(System& s, SpringRates& r) {
   if (s.model.law != ContactLawKind::Linear)
     throw std::invalid_argument("the ODE integrators support the linear contact law only");
-  forces<Springs::Held, LinearLaw>(s, &r);
+  forces_held(s, &r);
 }
 
 }  // namespace gs

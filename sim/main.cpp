@@ -15,6 +15,7 @@
 #include "sim/integrator_compare.hpp"
 #include "sim/lammps.hpp"
 #include "sim/runner.hpp"
+#include "sim/tile.hpp"
 
 namespace {
 
@@ -139,6 +140,16 @@ int main(int argc, char** argv) {
   exporter->add_option("--friction", export_friction, "Coulomb coefficient mu (default: contact.friction)")
       ->check(CLI::Range(0.0, 1e4));
 
+  std::string tile_in, tile_out;
+  std::int64_t tile_copies = 1;
+  CLI::App* tile = app.add_subcommand(
+      "tile", "Write a checkpoint whose packing is K copies of CHECKPOINT's side by side along x (periodic width "
+              "K W, ids relabelled, contact history copied); for benchmarks at 1e4..1e6 grains.");
+  tile->add_option("checkpoint", tile_in, "Source checkpoint (*.h5)")->required()->check(CLI::ExistingFile);
+  tile->add_option("copies", tile_copies, "K, the number of copies along x")->required()
+      ->check(CLI::Range(static_cast<std::int64_t>(1), static_cast<std::int64_t>(1) << 20));
+  tile->add_option("out", tile_out, "The checkpoint to write (*.h5)")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -164,6 +175,11 @@ int main(int argc, char** argv) {
       if (std::isfinite(export_wall_speed)) export_opt.wall_speed = export_wall_speed;
       if (std::isfinite(export_friction)) export_opt.friction = export_friction;
       std::cout << "written: " << gs::export_lammps(export_checkpoint, export_dir, export_opt) << "\n";
+      return 0;
+    }
+    if (*tile) {
+      const gs::ckpt::Checkpoint src = gs::ckpt::read(tile_in);
+      gs::ckpt::write_atomic(gs::tile_checkpoint(src, tile_copies, tile_in), tile_out);
       return 0;
     }
     if (*check) {

@@ -15,10 +15,11 @@ Stress contact_stress(const System& s) {
     if (pl.overlap[p] <= 0.0) continue;
     const double d = g.radius[pl.i[p]] + g.radius[pl.j[p]] - pl.overlap[p];  // |l|
     const double lx = d * pl.nx[p], ly = d * pl.ny[p];
-    xx += pl.fx[p] * lx;
-    yy += pl.fy[p] * ly;
-    xy += pl.fx[p] * ly;
-    yx += pl.fy[p] * lx;
+    const double fx = pair_fx(pl, p), fy = pair_fy(pl, p);
+    xx += fx * lx;
+    yy += fy * ly;
+    xy += fx * ly;
+    yx += fy * lx;
   }
   const WallContacts& w = s.wall;
   for (std::size_t k = 0; k < g.size(); ++k) {

@@ -74,6 +74,9 @@ void build_neighbors(System& s) {
   const double W = s.walls.width;
 
   PairList next;
+  // About as many pairs as before (a rebuild moves few of them): no doubling of capacity.
+  next.i.reserve(s.pairs.size() + s.pairs.size() / 16 + 64);
+  next.j.reserve(next.i.capacity());
   std::vector<std::int32_t> partners;
   for (std::size_t a = 0; a < n; ++a) {
     partners.clear();
@@ -102,8 +105,7 @@ void build_neighbors(System& s) {
   // contact force over. Every pair in contact is in both lists (no grain moved more than
   // skin/2), so nothing in force is lost; pairs apart start from zero, as on a restore.
   const std::size_t m = next.size();
-  for (auto* v : {&next.spring, &next.fn, &next.ft, &next.nx, &next.ny, &next.overlap, &next.fx, &next.fy})
-    v->assign(m, 0.0);
+  for (auto* v : {&next.spring, &next.fn, &next.ft, &next.nx, &next.ny, &next.overlap}) v->assign(m, 0.0);
   const PairList& old = s.pairs;
   for (std::size_t p = 0, q = 0; p < m && q < old.size();) {
     if (old.i[q] < next.i[p] || (old.i[q] == next.i[p] && old.j[q] < next.j[p])) {
@@ -116,8 +118,6 @@ void build_neighbors(System& s) {
         next.nx[p] = old.nx[q];
         next.ny[p] = old.ny[q];
         next.overlap[p] = old.overlap[q];
-        next.fx[p] = old.fx[q];
-        next.fy[p] = old.fy[q];
       }
       ++p;
       ++q;
@@ -126,35 +126,82 @@ void build_neighbors(System& s) {
     }
   }
 
-  // Dashpots: gamma = gamma0 + 2 zeta sqrt(k_n m_eff), m_eff = m_i m_j / (m_i + m_j).
+  // Dashpots: gamma = gamma0 + 2 zeta sqrt(k_n m_eff), m_eff = m_i m_j / (m_i + m_j); the
+  // list keeps the mass-dependent part (pair_gamma_n / pair_gamma_t add the constants).
   const Model& md = s.model;
-  next.gamma_n.resize(m);
-  next.gamma_t.resize(m);
+  next.crit.resize(m);
   for (std::size_t p = 0; p < m; ++p) {
     const double mi = gr.mass[next.i[p]], mj = gr.mass[next.j[p]];
-    const double crit = 2.0 * md.zeta * std::sqrt(md.kn * mi * mj / (mi + mj));
-    next.gamma_n[p] = md.gamma_n0 + crit;
-    next.gamma_t[p] = md.gamma_t0 + md.tfrac * crit;
-  }
-
-  // Incidence (CSR) in pair order.
-  next.start.assign(n + 1, 0);
-  for (std::size_t p = 0; p < m; ++p) {
-    ++next.start[next.i[p] + 1];
-    ++next.start[next.j[p] + 1];
-  }
-  std::partial_sum(next.start.begin(), next.start.end(), next.start.begin());
-  next.entry.resize(2 * m);
-  std::vector<std::int32_t> fill(next.start.begin(), next.start.end() - 1);
-  for (std::size_t p = 0; p < m; ++p) {
-    next.entry[fill[next.i[p]]++] = static_cast<std::int32_t>(2 * p);
-    next.entry[fill[next.j[p]]++] = static_cast<std::int32_t>(2 * p + 1);
+    next.crit[p] = 2.0 * md.zeta * std::sqrt(md.kn * mi * mj / (mi + mj));
   }
 
   s.pairs = std::move(next);
+  s.plan = make_step_plan(s, tile_grains());
   s.x_ref = gr.x;
   s.y_ref = gr.y;
+  s.y_bottom_ref = s.walls.y_bottom;
+  s.y_top_ref = s.walls.y_top;
   ++s.rebuilds;
+}
+
+StepPlan make_step_plan(System& s, std::size_t tile) {
+  const PairList& pl = s.pairs;
+  Grains& gr = s.grains;
+  const std::size_t n = gr.size(), m = pl.size();
+  StepPlan plan;
+  plan.tile = std::max<std::size_t>(1, tile);
+  const std::size_t tiles = n == 0 ? 0 : (n + plan.tile - 1) / plan.tile;
+  const auto tile_of = [&](std::int32_t k) { return static_cast<std::size_t>(k) / plan.tile; };
+
+  // Pairs by tile of i: the list is sorted by i, so each tile's pairs are one range.
+  plan.pair_start.assign(tiles + 1, 0);
+  for (std::size_t p = 0; p < m; ++p) ++plan.pair_start[tile_of(pl.i[p]) + 1];
+  std::partial_sum(plan.pair_start.begin(), plan.pair_start.end(), plan.pair_start.begin());
+
+  // Cross pairs (j in a later tile than i), listed for both tiles in pair order (2p: the
+  // tile's grain is i; 2p + 1: it is j).
+  plan.cross_start.assign(tiles + 1, 0);
+  for (std::size_t p = 0; p < m; ++p)
+    if (tile_of(pl.i[p]) != tile_of(pl.j[p])) {
+      ++plan.cross_start[tile_of(pl.i[p]) + 1];
+      ++plan.cross_start[tile_of(pl.j[p]) + 1];
+    }
+  std::partial_sum(plan.cross_start.begin(), plan.cross_start.end(), plan.cross_start.begin());
+  plan.cross.resize(static_cast<std::size_t>(plan.cross_start.back()));
+  std::vector<std::int32_t> fill(plan.cross_start.begin(), plan.cross_start.end() - 1);
+  for (std::size_t p = 0; p < m; ++p)
+    if (tile_of(pl.i[p]) != tile_of(pl.j[p])) {
+      plan.cross[static_cast<std::size_t>(fill[tile_of(pl.i[p])]++)] = static_cast<std::int32_t>(2 * p);
+      plan.cross[static_cast<std::size_t>(fill[tile_of(pl.j[p])]++)] = static_cast<std::int32_t>(2 * p + 1);
+    }
+
+  // Wall candidates: grains within one skin of a wall. Until the next rebuild no grain moves
+  // more than skin/2 and no wall more than skin/2 (advance's criterion), so no other grain
+  // can touch a wall; their wall contacts are cleared here (overlap 0: no contact).
+  const double skin = s.model.skin;
+  WallContacts& wc = s.wall;
+  for (auto* v : {&wc.fn_bottom, &wc.ft_bottom, &wc.overlap_bottom, &wc.fn_top, &wc.ft_top, &wc.overlap_top})
+    if (v->size() != n) v->assign(n, 0.0);
+  plan.wall_start.assign(tiles + 1, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double r = gr.radius[k];
+    const bool near = gr.y[k] - s.walls.y_bottom - r < skin || s.walls.y_top - gr.y[k] - r < skin;
+    if (near) {
+      plan.wall_grains.push_back(static_cast<std::int32_t>(k));
+      ++plan.wall_start[k / plan.tile + 1];
+    } else {
+      wc.fn_bottom[k] = wc.ft_bottom[k] = wc.overlap_bottom[k] = 0.0;
+      wc.fn_top[k] = wc.ft_top[k] = wc.overlap_top[k] = 0.0;
+      gr.wall_spring_bottom[k] = gr.wall_spring_top[k] = 0.0;
+    }
+  }
+  std::partial_sum(plan.wall_start.begin(), plan.wall_start.end(), plan.wall_start.begin());
+  return plan;
+}
+
+std::size_t& tile_grains() {
+  static std::size_t n = 1024;
+  return n;
 }
 
 bool needs_rebuild(const System& s) {
@@ -173,10 +220,14 @@ bool needs_rebuild(const System& s) {
   return any;
 }
 
+bool walls_moved(const System& s) {
+  const double half = 0.5 * s.model.skin;
+  return std::fabs(s.walls.y_bottom - s.y_bottom_ref) > half || std::fabs(s.walls.y_top - s.y_top_ref) > half;
+}
+
 void set_history(System& s, const ContactHistory& h) {
   PairList& pl = s.pairs;
-  for (auto* v : {&pl.spring, &pl.fn, &pl.ft, &pl.nx, &pl.ny, &pl.overlap, &pl.fx, &pl.fy})
-    std::fill(v->begin(), v->end(), 0.0);
+  for (auto* v : {&pl.spring, &pl.fn, &pl.ft, &pl.nx, &pl.ny, &pl.overlap}) std::fill(v->begin(), v->end(), 0.0);
   std::size_t q = 0;
   for (std::size_t p = 0; p < pl.size() && q < h.i.size(); ++p) {
     if (h.i[q] != pl.i[p] || h.j[q] != pl.j[p]) continue;
@@ -186,9 +237,6 @@ void set_history(System& s, const ContactHistory& h) {
     pl.nx[p] = h.nx[q];
     pl.ny[p] = h.ny[q];
     pl.overlap[p] = h.overlap[q];
-    // The same expressions as in compute_forces, so the bits agree.
-    pl.fx[p] = h.fn[q] * h.nx[q] + h.ft[q] * -h.ny[q];
-    pl.fy[p] = h.fn[q] * h.ny[q] + h.ft[q] * h.nx[q];
     ++q;
   }
   if (q != h.i.size())

@@ -29,4 +29,19 @@ inline void parallel_for(std::size_t n, F&& body) {
   for (std::size_t k = 0; k < n; ++k) body(k);
 }
 
+// Whole tiles of the step plan (system.hpp), `grains` grains in all: threaded, in contiguous
+// blocks of tiles per thread, once the system is large enough (parallel_min_iterations).
+template <class F>
+inline void parallel_tiles(std::size_t tiles, std::size_t grains, F&& body) {
+#if defined(_OPENMP)
+  if (grains >= parallel_min_iterations() && tiles > 1 && omp_get_max_threads() > 1) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t t = 0; t < tiles; ++t) body(t);
+    return;
+  }
+#endif
+  (void)grains;
+  for (std::size_t t = 0; t < tiles; ++t) body(t);
+}
+
 }  // namespace gs

@@ -3,6 +3,7 @@
 
 #include "sim/parallel.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #if defined(_OPENMP)
@@ -35,38 +36,83 @@ System make_system(const Model& model, Grains grains, const Walls& walls) {
   return s;
 }
 
-void advance(System& s, double y_bottom_next, double y_top_next) {
+namespace {
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(GS_NO_MULTIVERSIONING)
+#define GS_KERNEL __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
+#else
+#define GS_KERNEL
+#endif
+
+// Grains [k0, k1): half kick with the forces at t, drift to t + dt (x wrapped into [0, W)),
+// and the skin criterion of needs_rebuild on the way (an or-reduction: order-free). Returns
+// whether some grain moved more than skin/2 since the last rebuild.
+GS_KERNEL bool kick_drift(double* __restrict x, double* __restrict y, double* __restrict vx, double* __restrict vy,
+                          double* __restrict om, const double* __restrict fx, const double* __restrict fy,
+                          const double* __restrict tq, const double* __restrict m, const double* __restrict in,
+                          const double* __restrict x_ref, const double* __restrict y_ref, std::size_t k0,
+                          std::size_t k1, double dt, double W, double limit) {
+  const double half = 0.5 * dt, hw = 0.5 * W;
+  int moved = 0;
+  for (std::size_t k = k0; k < k1; ++k) {
+    const double u = vx[k] + half * fx[k] / m[k];
+    const double v = vy[k] + half * fy[k] / m[k];
+    vx[k] = u;
+    vy[k] = v;
+    om[k] += half * tq[k] / in[k];
+    double xn = x[k] + dt * u;
+    xn = xn < 0.0 ? xn + W : xn;
+    xn = xn >= W ? xn - W : xn;  // also catches -tiny + W rounding up to W
+    const double yn = y[k] + dt * v;
+    x[k] = xn;
+    y[k] = yn;
+    double dx = xn - x_ref[k];  // minimum image, as in needs_rebuild
+    dx = dx > hw ? dx - W : dx;
+    dx = dx < -hw ? dx + W : dx;
+    const double dy = yn - y_ref[k];
+    moved |= dx * dx + dy * dy > limit;
+  }
+  return moved != 0;
+}
+
+}  // namespace
+
+bool kick_and_drift(System& s) {
   Grains& g = s.grains;
   const double dt = s.model.dt;
-  const double half = 0.5 * dt;
   const double W = s.walls.width;
   const std::size_t n = g.size();
-
-  // Half kick with the forces at t, then drift to t + dt (x wrapped into [0, W)).
-  parallel_for(n, [&](std::size_t k) {
-    g.vx[k] += half * g.fx[k] / g.mass[k];
-    g.vy[k] += half * g.fy[k] / g.mass[k];
-    g.omega[k] += half * g.torque[k] / g.inertia[k];
-    double x = g.x[k] + dt * g.vx[k];
-    if (x < 0.0) x += W;
-    if (x >= W) x -= W;  // also catches -tiny + W rounding up to W
-    g.x[k] = x;
-    g.y[k] += dt * g.vy[k];
+  const double half_skin = 0.5 * s.model.skin;
+  // In ranges of one tile (per-grain work: the ranges change no bit, only who does it).
+  bool rebuild = s.x_ref.size() != n || s.plan.tiles() * s.plan.tile < n;
+  if (s.x_ref.size() != n) {
+    s.x_ref.assign(n, 0.0);
+    s.y_ref.assign(n, 0.0);
+  }
+  const std::size_t tile = std::max<std::size_t>(1, s.plan.tile), ranges = (n + tile - 1) / tile;
+  std::vector<char> moved(ranges, 0);
+  parallel_tiles(ranges, n, [&](std::size_t t) {
+    moved[t] = kick_drift(g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), g.omega.data(), g.fx.data(),
+                          g.fy.data(), g.torque.data(), g.mass.data(), g.inertia.data(), s.x_ref.data(),
+                          s.y_ref.data(), t * tile, std::min(n, (t + 1) * tile), dt, W, half_skin * half_skin);
   });
+  return rebuild || std::find(moved.begin(), moved.end(), 1) != moved.end();
+}
+
+void advance(System& s, double y_bottom_next, double y_top_next) {
+  const double dt = s.model.dt;
+  // Half kick with the forces at t, then drift to t + dt.
+  const bool rebuild = kick_and_drift(s);
   s.walls.v_bottom = (y_bottom_next - s.walls.y_bottom) / dt;
   s.walls.v_top = (y_top_next - s.walls.y_top) / dt;
   s.walls.y_bottom = y_bottom_next;
   s.walls.y_top = y_top_next;
 
-  if (needs_rebuild(s)) build_neighbors(s);
-  compute_forces(s);
-
-  // Second half kick with the forces at t + dt.
-  parallel_for(n, [&](std::size_t k) {
-    g.vx[k] += half * g.fx[k] / g.mass[k];
-    g.vy[k] += half * g.fy[k] / g.mass[k];
-    g.omega[k] += half * g.torque[k] / g.inertia[k];
-  });
+  // The wall candidates hold while no wall moved more than skin/2 either.
+  if (rebuild || walls_moved(s)) build_neighbors(s);
+  // Forces at t + dt and the second half kick with them.
+  verlet_forces(s, true);
   ++s.step;
   s.time = static_cast<double>(s.step) * dt;
 }

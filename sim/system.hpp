@@ -16,23 +16,42 @@ namespace gs {
 struct PairList {
   std::vector<std::int32_t> i, j;
   std::vector<double> spring;             // tangential spring [m] (history)
-  std::vector<double> gamma_n, gamma_t;   // dashpots from the pair's masses [kg/(m s)]
+  std::vector<double> crit;               // 2 zeta sqrt(k_n m_eff) of the pair [kg/(m s)]
   // Written by compute_forces:
   std::vector<double> fn, ft;             // normal / tangential force on i [N/m]
   std::vector<double> nx, ny;             // unit normal from j to i
   std::vector<double> overlap;            // xi [m] (<= 0: apart)
-  std::vector<double> fx, fy;             // force on i [N/m] (on j: minus)
-  // Incidence of each grain in summation order (CSR): entries 2p (grain is i of pair p) or
-  // 2p+1 (grain is j). Filled in pair order, so each grain adds its contacts in the order
-  // a serial scatter would: this makes the threaded gather bit-identical to a serial loop.
-  std::vector<std::int32_t> start, entry;
   std::size_t size() const { return i.size(); }
 };
 
+// The force of pair p on grain i [N/m] (on j: minus): fn n + ft t with t = (-n_y, n_x).
+// The step loop adds exactly these expressions.
+inline double pair_fx(const PairList& pl, std::size_t p) { return pl.fn[p] * pl.nx[p] + pl.ft[p] * -pl.ny[p]; }
+inline double pair_fy(const PairList& pl, std::size_t p) { return pl.fn[p] * pl.ny[p] + pl.ft[p] * pl.nx[p]; }
+
 // Grain-wall contacts: at most one wall per grain; per-grain results of compute_forces.
+// Grains farther than the skin from both walls at the last rebuild hold zeros (no contact).
 struct WallContacts {
   std::vector<double> fn_bottom, ft_bottom, overlap_bottom;
   std::vector<double> fn_top, ft_top, overlap_top;
+};
+
+// How the step loop walks the list, derived from it at each rebuild (sim/neighbors.cpp).
+// Grains are cut into tiles of `tile` consecutive rows, a fixed size that does not depend on
+// the thread count. Each grain sums its forces in one fixed order: the pairs of its own tile
+// (both grains inside) in list order, then the pairs shared with other tiles in list order,
+// then its walls, then the background drag. Tiles are independent, so threads take whole
+// tiles and any thread count adds the same numbers in the same order (docs/DETERMINISM.md).
+struct StepPlan {
+  std::size_t tile = 1;                      // grains per tile
+  std::vector<std::int32_t> pair_start;      // tile t's pairs (i in t): [pair_start[t], pair_start[t+1])
+  // Pairs whose grains lie in different tiles, listed under both tiles in list order:
+  // entry 2p (the tile's grain is i of pair p) or 2p + 1 (it is j).
+  std::vector<std::int32_t> cross_start, cross;
+  // Grains within one skin of a wall (the only ones that can touch it before the next
+  // rebuild), ascending; tile t's are [wall_start[t], wall_start[t+1]).
+  std::vector<std::int32_t> wall_grains, wall_start;
+  std::size_t tiles() const { return pair_start.empty() ? 0 : pair_start.size() - 1; }
 };
 
 struct System {
@@ -41,13 +60,19 @@ struct System {
   Walls walls;
   PairList pairs;
   WallContacts wall;
+  StepPlan plan;
   double mu = 0;                 // Coulomb coefficient in force now (protocol phase)
   std::int64_t step = 0;
   double time = 0;               // [s]
-  // Neighbour bookkeeping: positions at the last rebuild (skin criterion).
+  // Neighbour bookkeeping: positions of grains and walls at the last rebuild (skin criterion).
   std::vector<double> x_ref, y_ref;
+  double y_bottom_ref = 0, y_top_ref = 0;
   std::int64_t rebuilds = 0;
 };
+
+// Dashpots of pair p: gamma = gamma0 + 2 zeta sqrt(k_n m_eff) (model.hpp).
+inline double pair_gamma_n(const Model& m, const PairList& pl, std::size_t p) { return m.gamma_n0 + pl.crit[p]; }
+inline double pair_gamma_t(const Model& m, const PairList& pl, std::size_t p) { return m.gamma_t0 + m.tfrac * pl.crit[p]; }
 
 // Make a system from grains (x, y, radius, id set; masses filled here) and walls.
 System make_system(const Model& model, Grains grains, const Walls& walls);
@@ -55,11 +80,21 @@ System make_system(const Model& model, Grains grains, const Walls& walls);
 // Rebuild the Verlet list by cell list, keeping the history of pairs that stay listed.
 void build_neighbors(System& s);
 // The skin criterion: rebuild once some grain moved more than skin/2 since the last build.
+// advance() also rebuilds once a wall moved more than skin/2 (for its wall candidates).
 bool needs_rebuild(const System& s);
+bool walls_moved(const System& s);
+// The step plan of the current list for tiles of `tile` grains (build_neighbors calls it with
+// tile_grains()); also clears the wall contacts of grains that are not wall candidates.
+StepPlan make_step_plan(System& s, std::size_t tile);
+// Grains per tile of the step plan (default 1024). Tests lower it so that small systems
+// exercise the tiled scatter; results depend on it (the order of sums), not on threads.
+std::size_t& tile_grains();
 
 // Contact forces, wall forces and background damping at the current positions and velocities.
 // Velocity Verlet's form: each tangential spring first advances by vt dt (contact_law.hpp).
 void compute_forces(System& s);
+// The same, and with kick also velocity Verlet's second half kick, tile by tile (advance()).
+void verlet_forces(System& s, bool kick);
 
 // The right-hand side of the tangential springs for the ODE integrators: ds/dt of every listed
 // pair and of each grain's wall contacts [m/s], in the rate form of contact_law.hpp.
@@ -77,6 +112,10 @@ void compute_forces_and_spring_rates(System& s, SpringRates& r);
 // (prescribed motion, no accumulation error). Velocities used by the dashpots are the
 // half-step velocities, as in LAMMPS's granular integrators.
 void advance(System& s, double y_bottom_next, double y_top_next);
+
+// The first half of advance: half kick with the forces at t and drift to t + dt. Returns
+// whether the skin criterion (needs_rebuild) now asks for a rebuild.
+bool kick_and_drift(System& s);
 
 // Restore the history of grain-grain contacts into a freshly built list.
 void set_history(System& s, const ContactHistory& h);

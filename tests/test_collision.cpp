@@ -55,7 +55,7 @@ Collision pair_collision(double ra, double rb, double zeta, double v0, double st
     const double f = s.pairs.fn[0];
     if (f > 0.0) touched = true;
     if (touched && f == 0.0) {
-      const double f_unclamped = kKn * s.pairs.overlap[0] - s.pairs.gamma_n[0] * vn();
+      const double f_unclamped = kKn * s.pairs.overlap[0] - pair_gamma_n(s.model, s.pairs, 0) * vn();
       const double t_end = (k - 1) * dt + dt * f_prev / (f_prev - f_unclamped);
       c.duration = t_end - g0 / v0;
       c.restitution = vn() / v0;

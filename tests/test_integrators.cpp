@@ -60,7 +60,7 @@ void run(System& s, Integrator& integrator, std::int64_t steps, double vb = 0.0,
 // The largest contact force (pairs and walls) of s [N/m].
 double max_contact_force(const System& s) {
   double f = 0.0;
-  for (std::size_t p = 0; p < s.pairs.size(); ++p) f = std::max(f, std::hypot(s.pairs.fx[p], s.pairs.fy[p]));
+  for (std::size_t p = 0; p < s.pairs.size(); ++p) f = std::max(f, std::hypot(pair_fx(s.pairs, p), pair_fy(s.pairs, p)));
   for (std::size_t k = 0; k < s.grains.size(); ++k)
     f = std::max({f, std::hypot(s.wall.fn_bottom[k], s.wall.ft_bottom[k]), std::hypot(s.wall.fn_top[k], s.wall.ft_top[k])});
   return f;
@@ -133,7 +133,7 @@ Collision collide(IntegratorMethod method, double zeta) {
     const double f = s.pairs.fn[0];
     if (f > 0.0) touched = true;
     if (touched && f == 0.0) {
-      const double f_unclamped = kKn * s.pairs.overlap[0] - s.pairs.gamma_n[0] * vn();
+      const double f_unclamped = kKn * s.pairs.overlap[0] - pair_gamma_n(s.model, s.pairs, 0) * vn();
       const double t_end = static_cast<double>(k - 1) * dt + dt * f_prev / (f_prev - f_unclamped);
       c.duration = t_end - g0 / v0;
       c.restitution = vn() / v0;

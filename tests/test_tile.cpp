@@ -1,0 +1,148 @@
+// The tiled step loop and the tiled packings. (1) Tiles fix the order of every sum, so any
+// thread count gives the same bits, also when pairs cross tiles; (2) the tile size changes
+// that order, hence round-off only; (3) `granular-sim tile` repeats a checkpoint's strip: each
+// copy feels exactly the forces of the source, across the periodic seam too.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <variant>
+
+#include "sim/measure.hpp"
+#include "sim/parallel.hpp"
+#include "sim/runner.hpp"
+#include "sim/snapshot.hpp"
+#include "sim/tile.hpp"
+#include "tests/physics_fixtures.hpp"
+#include "tests/run_fixtures.hpp"
+
+namespace gs {
+namespace {
+
+// Restores the process-wide knobs the tests turn.
+struct Knobs {
+  std::size_t tile = tile_grains(), min_iter = parallel_min_iterations();
+  ~Knobs() {
+    tile_grains() = tile;
+    parallel_min_iterations() = min_iter;
+    set_threads(1);
+  }
+};
+
+// 64 disks (delta = 0.3), mu = 0.3, e = 0.7, background drag 2e4 1/s, compressed from a
+// loose placement to 22% porosity (walls at 20 m/s each), on tiles of `tile` grains.
+System compressed(std::size_t tile, int threads) {
+  tile_grains() = tile;
+  set_threads(threads);
+  const double delta = 0.3, r_min = test::kRav * (1 - delta);
+  Model m = test::table_one_model(test::undamped_duration(test::kKn, 0.5 * test::disk_mass(r_min)) / 50.0);
+  m.zeta = damping_ratio_for_restitution(0.7);
+  m.tfrac = 1.0;
+  m.background = 2e4;
+  const test::LoosePacking p = test::loose_packing(8, 8, 2.8 * test::kRav, delta, 99);
+  System s = test::build(m, p.disks, p.walls, 0.3);
+  test::compress_to_porosity(s, 0.22, 20.0, 200000);
+  return s;
+}
+
+TEST(Tiles, AnyThreadCountGivesTheSameBitsWithPairsAcrossTiles) {
+  Knobs knobs;
+  parallel_min_iterations() = 1;  // thread even this small system
+  const System one = compressed(16, 1);
+  const System two = compressed(16, 2);
+  ASSERT_GT(one.plan.tiles(), 1u);
+  ASSERT_GT(one.plan.cross.size(), 0u) << "no pair crosses a tile: the test would prove nothing";
+  ASSERT_GT(contacts_in_force(one), 32);
+  ASSERT_GT(one.rebuilds, 1);
+  EXPECT_EQ(one.step, two.step);
+  EXPECT_EQ(one.grains.x, two.grains.x);
+  EXPECT_EQ(one.grains.y, two.grains.y);
+  EXPECT_EQ(one.grains.vx, two.grains.vx);
+  EXPECT_EQ(one.grains.omega, two.grains.omega);
+  EXPECT_EQ(one.grains.fx, two.grains.fx);
+  EXPECT_EQ(one.grains.torque, two.grains.torque);
+  EXPECT_EQ(one.pairs.spring, two.pairs.spring);
+  EXPECT_EQ(one.wall.fn_bottom, two.wall.fn_bottom);
+}
+
+TEST(Tiles, TileSizeChangesOnlyRoundOff) {
+  Knobs knobs;
+  // One compressed state, continued for 500 steps (walls still closing) on one tile and on
+  // tiles of 16 grains: only the order of each grain's sum differs, so the states agree to
+  // round-off (1e-16 relative per step; 500 steps cannot grow it to 1e-9 of a radius).
+  System a = compressed(1024, 1);
+  System b = a;
+  tile_grains() = 16;
+  build_neighbors(b);
+  ASSERT_EQ(a.plan.tiles(), 1u);
+  ASSERT_GT(b.plan.cross.size(), 0u);
+  const double dy = 20.0 * a.model.dt;
+  for (int k = 0; k < 500; ++k)
+    for (System* s : {&a, &b}) advance(*s, s->walls.y_bottom + dy, s->walls.y_top - dy);
+  double dx = 0.0, df = 0.0, fmax = 0.0;
+  for (std::size_t k = 0; k < a.grains.size(); ++k) {
+    dx = std::max({dx, std::fabs(a.grains.x[k] - b.grains.x[k]), std::fabs(a.grains.y[k] - b.grains.y[k])});
+    df = std::max(df, std::fabs(a.grains.fy[k] - b.grains.fy[k]));
+    fmax = std::max(fmax, std::fabs(b.grains.fy[k]));
+  }
+  std::printf("tiles of 16 vs one tile after 500 steps: |dx| %.2e m, |dfy| %.2e of the largest\n", dx, df / fmax);
+  EXPECT_GT(df, 0.0) << "the orders of summation should differ somewhere";
+  EXPECT_LT(dx, 1e-9 * test::kRav);
+  EXPECT_LT(df, 1e-6 * fmax);
+}
+
+TEST(TiledPacking, EveryCopyFeelsTheForcesOfTheSourceAcrossTheSeam) {
+  Knobs knobs;
+  const auto dir = test::fresh_dir("tile");
+  RunOptions opt;
+  opt.progress = false;
+  opt.stop_after_cycle = 0;  // the compacted packing only
+  ASSERT_EQ(run_new(test::small_run_config(), dir, opt), 0);
+  const auto file = dir / "checkpoints" / "cycle-0000.h5";
+  const ckpt::Checkpoint src = ckpt::read(file);
+  const int K = 3;
+  const ckpt::Checkpoint tiled = tile_checkpoint(src, K, file.string());
+
+  const Config cfg = parse_config(std::get<std::string>(src.root.at("config")), "src");
+  const Config tcfg = parse_config(std::get<std::string>(tiled.root.at("config")), "tiled");
+  EXPECT_EQ(tcfg.packing.grains, K * cfg.packing.grains);
+  EXPECT_DOUBLE_EQ(tcfg.packing.width, K * cfg.packing.width);
+  System a = restore(src, cfg, "src").system;
+  System b = restore(tiled, tcfg, "tiled").system;
+  const std::size_t n = a.grains.size();
+  ASSERT_EQ(b.grains.size(), K * n);
+  EXPECT_DOUBLE_EQ(b.walls.width, K * a.walls.width);
+  EXPECT_EQ(contact_history(b).i.size(), K * contact_history(a).i.size());
+
+  // Some contact of the source crosses the seam, so the seam's mapping is exercised.
+  bool seam = false;
+  for (std::size_t p = 0; p < a.pairs.size(); ++p)
+    seam = seam || (a.pairs.overlap[p] > 0.0 &&
+                    std::fabs(a.grains.x[a.pairs.i[p]] - a.grains.x[a.pairs.j[p]]) > 0.5 * a.walls.width);
+  ASSERT_TRUE(seam);
+
+  // One step of both, walls closing: copy q of source grain id n has id q * stride + n.
+  for (System* s : {&a, &b}) advance(*s, s->walls.y_bottom + 1e-9, s->walls.y_top - 1e-9);
+  std::map<std::int64_t, std::size_t> row;
+  std::int64_t stride = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    row[a.grains.id[k]] = k;
+    stride = std::max(stride, a.grains.id[k] + 1);
+  }
+  double fmax = 0.0, df = 0.0, dx = 0.0;
+  for (std::size_t k = 0; k < b.grains.size(); ++k) {
+    const std::int64_t q = b.grains.id[k] / stride;
+    const std::size_t r = row.at(b.grains.id[k] % stride);
+    fmax = std::max(fmax, std::hypot(a.grains.fx[r], a.grains.fy[r]));
+    df = std::max({df, std::fabs(a.grains.fx[r] - b.grains.fx[k]), std::fabs(a.grains.fy[r] - b.grains.fy[k])});
+    dx = std::max(dx, std::fabs(a.grains.x[r] + static_cast<double>(q) * a.walls.width - b.grains.x[k]));
+  }
+  // The copies differ from the source by the round-off of x + q W (1e-16 relative).
+  EXPECT_LT(dx, 1e-12);
+  EXPECT_LT(df, 1e-6 * fmax);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace gs
