@@ -12,6 +12,7 @@
 // Prints the grain-steps per second and, in this project's conventions (compression
 // positive), the wall loads and the stress with and without the walls' part.
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -125,6 +126,14 @@ int main(int argc, char** argv) {
 
   const double yb0 = s.walls.y_bottom, yt0 = s.walls.y_top, dt = s.model.dt;
   const std::int64_t rebuilds0 = s.rebuilds;
+  // CPU time of the process beside the wall-clock time: on a shared machine the CPU seconds
+  // are the cost of the work, the wall seconds also the time spent waiting for a core.
+  const auto cpu_now = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  };
+  const double cpu0 = cpu_now();
   const auto t0 = std::chrono::steady_clock::now();
   for (long long k = 1; k <= steps; ++k) {
     // Prescribed walls, y(t) = y0 -+ V t with t = k dt (the LAMMPS script's region motion).
@@ -132,6 +141,7 @@ int main(int argc, char** argv) {
     gs::advance(s, yb0 + shift, yt0 - shift);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu_seconds = cpu_now() - cpu0;
 
   const double n = static_cast<double>(s.grains.size());
   const gs::WallLoad load = gs::wall_load(s);
@@ -139,14 +149,15 @@ int main(int argc, char** argv) {
   const double rate = steps > 0 ? n * static_cast<double>(steps) / seconds : 0.0;
   if (json) {
     std::printf("{\"code\": \"granular-sim\", \"grains\": %.0f, \"steps\": %lld, \"threads\": %d, \"seconds\": %.6g, "
-                "\"grain_steps_per_s\": %.6g, \"wall_bottom\": %.10g, \"wall_top\": %.10g, \"sigma_yy\": %.10g, "
+                "\"cpu_seconds\": %.6g, \"grain_steps_per_s\": %.6g, \"wall_bottom\": %.10g, \"wall_top\": %.10g, \"sigma_yy\": %.10g, "
                 "\"sigma_xx\": %.10g, \"sigma_yy_pairs\": %.10g, \"sigma_xx_pairs\": %.10g, \"coordination\": %.6g, "
                 "\"rebuilds\": %lld, \"pairs_per_grain\": %.4g}\n",
-                n, steps, threads, seconds, rate, load.bottom, load.top, full.yy, full.xx, pairs.yy, pairs.xx,
+                n, steps, threads, seconds, cpu_seconds, rate, load.bottom, load.top, full.yy, full.xx, pairs.yy, pairs.xx,
                 gs::coordination(s), static_cast<long long>(s.rebuilds - rebuilds0),
                 static_cast<double>(s.pairs.size()) / n);
   } else {
-    std::printf("%.0f grains, %lld steps, %d thread(s): %.4g s, %.4g grain-steps/s\n", n, steps, threads, seconds, rate);
+    std::printf("%.0f grains, %lld steps, %d thread(s): %.4g s (CPU %.4g s), %.4g grain-steps/s\n", n, steps, threads,
+                seconds, cpu_seconds, rate);
     std::printf("wall loads [N/m]: bottom %.10g, top %.10g\n", load.bottom, load.top);
     std::printf("sigma_yy [Pa]: %.10g (grain-grain part %.10g); sigma_xx: %.10g (%.10g)\n", full.yy, pairs.yy,
                 full.xx, pairs.xx);
