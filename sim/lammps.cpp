@@ -192,6 +192,10 @@ std::string export_lammps(const std::string& checkpoint, const std::string& dir,
   if (config == c.root.end() || !std::holds_alternative<std::string>(config->second))
     throw ckpt::CheckpointError(checkpoint, "/config", "missing the run's configuration (root attribute config)");
   const Config cfg = parse_config(std::get<std::string>(config->second), checkpoint + ":/config");
+  // The script writes gran/hooke/history: only the linear law maps onto it.
+  if (cfg.contact.law != "linear")
+    throw ConfigError(checkpoint + ":/config: contact.law = \"" + cfg.contact.law +
+                      "\": export --lammps writes LAMMPS's gran/hooke/history, the linear law only");
   const Restored r = restore(c, cfg, checkpoint);
   const LammpsFiles files = lammps_export(r.system, cfg, o, fs::path(checkpoint).filename().string());
   std::error_code ec;
