@@ -123,7 +123,7 @@ struct PairLaw {
 // the per-pair results, and the force on i and the tangential force into the chunk buffers.
 GS_KERNEL void pair_chunk(const std::int32_t* __restrict I, const std::int32_t* __restrict J,
                           const double* __restrict X, const double* __restrict Y, const double* __restrict VX,
-                          const double* __restrict VY, const double* __restrict OM, const double* __restrict R,
+                          const double* __restrict VY, const double* __restrict RW, const double* __restrict RSUM,
                           const double* __restrict CRIT, double* __restrict SPRING, double* __restrict FN,
                           double* __restrict FT, double* __restrict NX, double* __restrict NY,
                           double* __restrict OV, const PairLaw k, std::size_t p0, std::size_t p1,
@@ -139,14 +139,13 @@ GS_KERNEL void pair_chunk(const std::int32_t* __restrict I, const std::int32_t* 
     dx = dx > hw ? dx - W : dx;  // periodic minimum image
     dx = dx < -hw ? dx + W : dx;
     const double dy = Y[a] - Y[b];
-    const double ra = R[a], rb = R[b];
     const double d = std::sqrt(dx * dx + dy * dy);
     const double nx = dx / d, ny = dy / d;  // from j to i; t = (-ny, nx)
     // Relative velocity of the contact points: v_i - v_j - (r_i w_i + r_j w_j) t.
-    const double spin = ra * OM[a] + rb * OM[b];
+    const double spin = RW[a] + RW[b];  // r_a w_a + r_b w_b
     const double rvx = VX[a] - VX[b] - spin * -ny;
     const double rvy = VY[a] - VY[b] - spin * nx;
-    const double ov = (ra + rb) - d;
+    const double ov = RSUM[p] - d;
     const double vn = rvx * nx + rvy * ny;
     const double vt = rvx * -ny + rvy * nx;
     const double cr = CRIT[p];
@@ -253,7 +252,7 @@ void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t 
     const std::size_t p1 = std::min(p_end, p0 + kChunk);
     PairList& pl = s.pairs;
     if constexpr (std::is_same_v<Law, LinearLaw>) {
-      pair_chunk(I, J, g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), g.omega.data(), r, pl.crit.data(),
+      pair_chunk(I, J, g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), s.r_omega.data(), pl.rsum.data(), pl.crit.data(),
                  pl.spring.data(), pl.fn.data(), pl.ft.data(), pl.nx.data(), pl.ny.data(), pl.overlap.data(),
                  pair_law, p0, p1, bfx, bfy, bft);
     } else {
@@ -491,7 +490,12 @@ void verlet_forces(System& s, bool kick) {
     verlet_forces_with(s, LinearLaw{m.kn, m.kt, s.mu}, kick);
 }
 
-void compute_forces(System& s) { verlet_forces(s, false); }
+void compute_forces(System& s) {
+  const Grains& g = s.grains;
+  s.r_omega.resize(g.size());
+  for (std::size_t k = 0; k < g.size(); ++k) s.r_omega[k] = g.radius[k] * g.omega[k];
+  verlet_forces(s, false);
+}
 
 // The rate form exists for the linear law only (config refuses the ODE integrators with
 // contact.law = "hertz_mindlin": docs/CONTACT_LAWS.md).

@@ -130,9 +130,11 @@ void build_neighbors(System& s) {
   // list keeps the mass-dependent part (pair_gamma_n / pair_gamma_t add the constants).
   const Model& md = s.model;
   next.crit.resize(m);
+  next.rsum.resize(m);
   for (std::size_t p = 0; p < m; ++p) {
     const double mi = gr.mass[next.i[p]], mj = gr.mass[next.j[p]];
     next.crit[p] = 2.0 * md.zeta * std::sqrt(md.kn * mi * mj / (mi + mj));
+    next.rsum[p] = gr.radius[next.i[p]] + gr.radius[next.j[p]];
   }
 
   s.pairs = std::move(next);

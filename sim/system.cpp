@@ -51,7 +51,7 @@ namespace {
 GS_KERNEL bool kick_drift(double* __restrict x, double* __restrict y, double* __restrict vx, double* __restrict vy,
                           double* __restrict om, const double* __restrict fx, const double* __restrict fy,
                           const double* __restrict tq, const double* __restrict m, const double* __restrict in,
-                          const double* __restrict x_ref, const double* __restrict y_ref, std::size_t k0,
+                          const double* __restrict r, double* __restrict rw, const double* __restrict x_ref, const double* __restrict y_ref, std::size_t k0,
                           std::size_t k1, double dt, double W, double limit) {
   const double half = 0.5 * dt, hw = 0.5 * W;
   int moved = 0;
@@ -60,7 +60,9 @@ GS_KERNEL bool kick_drift(double* __restrict x, double* __restrict y, double* __
     const double v = vy[k] + half * fy[k] / m[k];
     vx[k] = u;
     vy[k] = v;
-    om[k] += half * tq[k] / in[k];
+    const double w = om[k] + half * tq[k] / in[k];
+    om[k] = w;
+    rw[k] = r[k] * w;
     double xn = x[k] + dt * u;
     xn = xn < 0.0 ? xn + W : xn;
     xn = xn >= W ? xn - W : xn;  // also catches -tiny + W rounding up to W
@@ -90,11 +92,13 @@ bool kick_and_drift(System& s) {
     s.x_ref.assign(n, 0.0);
     s.y_ref.assign(n, 0.0);
   }
+  s.r_omega.resize(n);
   const std::size_t tile = std::max<std::size_t>(1, s.plan.tile), ranges = (n + tile - 1) / tile;
   std::vector<char> moved(ranges, 0);
   parallel_tiles(ranges, n, [&](std::size_t t) {
     moved[t] = kick_drift(g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), g.omega.data(), g.fx.data(),
-                          g.fy.data(), g.torque.data(), g.mass.data(), g.inertia.data(), s.x_ref.data(),
+                          g.fy.data(), g.torque.data(), g.mass.data(), g.inertia.data(), g.radius.data(),
+                          s.r_omega.data(), s.x_ref.data(),
                           s.y_ref.data(), t * tile, std::min(n, (t + 1) * tile), dt, W, half_skin * half_skin);
   });
   return rebuild || std::find(moved.begin(), moved.end(), 1) != moved.end();

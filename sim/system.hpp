@@ -17,6 +17,7 @@ struct PairList {
   std::vector<std::int32_t> i, j;
   std::vector<double> spring;             // tangential spring [m] (history)
   std::vector<double> crit;               // 2 zeta sqrt(k_n m_eff) of the pair [kg/(m s)]
+  std::vector<double> rsum;               // r_i + r_j [m]
   // Written by compute_forces:
   std::vector<double> fn, ft;             // normal / tangential force on i [N/m]
   std::vector<double> nx, ny;             // unit normal from j to i
@@ -67,6 +68,9 @@ struct System {
   // Neighbour bookkeeping: positions of grains and walls at the last rebuild (skin criterion).
   std::vector<double> x_ref, y_ref;
   double y_bottom_ref = 0, y_top_ref = 0;
+  // r omega of every grain [m/s], for the pair kernel (written by kick_and_drift and by
+  // compute_forces: one array gathered per pair instead of two).
+  std::vector<double> r_omega;
   std::int64_t rebuilds = 0;
 };
 
