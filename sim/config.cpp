@@ -140,6 +140,9 @@ constexpr Parameter choice(std::string_view key, Accessor<E> at,
 // Contact laws the engine implements (sim/contact_law.hpp, sim/hertz_mindlin.hpp).
 constexpr std::string_view kContactLaws[] = {"linear", "hertz_mindlin"};
 
+// How the strain rate of the cycles is set (sim/protocol.cpp, steer_interval).
+constexpr std::string_view kRateControls[] = {"inertial", "constant"};
+
 constexpr EnumName<DampingMode> kDampingModes[] = {
     {"restitution", DampingMode::Restitution},
     {"coefficient", DampingMode::Coefficient},
@@ -263,6 +266,12 @@ constexpr Parameter kParameters[] = {
 
     real(GS_KEY(compaction, wall_speed), above(0), kUnbounded, "m/s",
          "speed of each wall towards the centre"),
+    real(GS_KEY(compaction, approach_speed), above(0), kUnbounded, "m/s",
+         "speed of each wall while the porosity is above compaction.approach_porosity (the "
+         "dilute approach; the final compaction runs at compaction.wall_speed)"),
+    real(GS_KEY(compaction, approach_porosity), above(0), below(1), "1",
+         "porosity at which the walls slow from approach_speed to wall_speed; at or below "
+         "target_porosity the approach covers the whole compaction"),
     real(GS_KEY(compaction, target_porosity), above(0), below(1), "1",
          "walls stop when the porosity falls below this (Sec. II: 0.15)"),
     real(GS_KEY(compaction, friction), at_least(0), kUnbounded, "1",
@@ -275,9 +284,15 @@ constexpr Parameter kParameters[] = {
     real(GS_KEY(loading, max_strain), above(0), at_most(0.5), "1",
          "vertical strain eps_yy^max at the peak of each cycle (Sec. II: 0.1)"),
     real(GS_KEY(loading, inertial_number), above(0), at_most(1), "1",
-         "target inertial number I = strain rate x 2 Rav sqrt(rho_g / P_ref); sets the wall speed"),
+         "target inertial number I = strain rate x 2 Rav sqrt(rho_g / P); sets the strain rate "
+         "(loading.rate_control)"),
     real(GS_KEY(loading, reference_pressure), above(0), kUnbounded, "Pa",
-         "pressure P_ref at which the target inertial number is met"),
+         "pressure P_ref: the pressure of the constant rate, and the floor of P in the inertial "
+         "rate control"),
+    text(GS_KEY(loading, rate_control), kRateControls, "-",
+         "\"inertial\": between two samples the strain rate holds the target inertial number at "
+         "the last sample's pressure P = (sigma_xx + sigma_yy) / 2, never below P_ref (fast at high "
+         "pressure, gentle near unloading); \"constant\": the rate of P_ref throughout"),
     integer(GS_KEY(loading, samples_per_branch), 2, 1'000'000, "1",
             "stress-strain samples per loading or unloading branch"),
     integer(GS_KEY(loading, max_cycles), 1, 1'000'000, "1",

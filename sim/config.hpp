@@ -65,6 +65,8 @@ struct Config {
   } neighbors;
   struct Compaction {
     double wall_speed = 5.0;          // each wall's speed towards the centre [m/s]
+    double approach_speed = 25.0;     // the walls' speed while porosity > approach_porosity [m/s]
+    double approach_porosity = 0.25;  // below it, the walls slow down to wall_speed
     double target_porosity = 0.15;    // walls stop when porosity < this (Sec. II)
     double friction = 0.0;            // mu during compaction (Sec. II: 0)
     double relax_energy_fraction = 1e-4;  // relaxation ends when KE < this x KE at wall stop
@@ -75,6 +77,7 @@ struct Config {
     double max_strain = 0.1;          // eps_yy^max (Sec. II)
     double inertial_number = 1e-3;    // target I = rate * 2Rav * sqrt(rho / P_ref)
     double reference_pressure = 1e9;  // P_ref [Pa] at which the target I is met
+    std::string rate_control = "inertial";  // "inertial": I held at max(P, P_ref); "constant"
     std::int64_t samples_per_branch = 100;
     std::int64_t max_cycles = 30;
     std::int64_t min_cycles = 3;

@@ -27,19 +27,20 @@ Phase phase_from_name(const std::string& name) {
   throw std::invalid_argument("unknown protocol phase '" + name + "'");
 }
 
-double strain_rate_for(const Config& c) {
+double strain_rate_for(const Config& c, double pressure) {
   // I = rate d sqrt(rho / P) with d = 2 Rav (GDR MiDi 2004): the rate at which the target
-  // inertial number holds at the reference pressure. Higher pressure -> smaller I.
-  return c.loading.inertial_number * std::sqrt(c.loading.reference_pressure / c.packing.density) /
-         (2.0 * c.packing.mean_radius);
+  // inertial number holds at pressure P.
+  return c.loading.inertial_number * std::sqrt(pressure / c.packing.density) / (2.0 * c.packing.mean_radius);
 }
+
+double strain_rate_for(const Config& c) { return strain_rate_for(c, c.loading.reference_pressure); }
 
 Protocol::Protocol(const Config& c, const System& s) : cfg_(c), integrator_(make_integrator(c.integrator)) {
   st_.phase = Phase::Compaction;
   st_.friction = c.contact.friction;
   st_.compaction_y_bottom = s.walls.y_bottom;
   st_.compaction_y_top = s.walls.y_top;
-  st_.compaction_speed = c.compaction.wall_speed;
+  st_.compaction_speed = c.compaction.approach_speed;
 }
 
 Protocol::Protocol(const Config& c, ProtocolState st)
@@ -89,7 +90,24 @@ void Protocol::sample(System& s) {
   m.coordination = coordination(s);
   m.kinetic_energy = kinetic_energy(s);
   m.phase = st_.phase == Phase::Loading ? 1 : st_.phase == Phase::Unloading ? 2 : 0;
+  m.strain_rate = m.phase != 0 ? st_.strain_rate : 0.0;
   record_.samples.push_back(m);
+}
+
+void Protocol::steer_interval(double dt) {
+  // "inertial": the target I at the pressure of the last sample, P = (sigma_xx + sigma_yy) / 2
+  // (the 2D mean stress), floored at P_ref: at the peak (P ~ 16 P_ref in the paper's packing)
+  // the walls move 4x faster than at P_ref, while near the end of unloading, where the packing
+  // loses its load, they keep the gentle rate of P_ref. The rate changes only at samples, and
+  // each interval is a whole number of steps, so the samples stay on the strain grid.
+  const Sample& m = record_.samples.back();
+  const double P = 0.5 * (m.sigma_xx + m.sigma_yy);
+  const double Pref = cfg_.loading.reference_pressure;
+  const double rate = cfg_.loading.rate_control == "constant" ? strain_rate_for(cfg_)
+                                                              : strain_rate_for(cfg_, std::max(P, Pref));
+  const double strain = cfg_.loading.max_strain / static_cast<double>(cfg_.loading.samples_per_branch);
+  st_.interval_steps = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(strain / (rate * dt))));
+  st_.strain_rate = strain / (static_cast<double>(st_.interval_steps) * dt);
 }
 
 void Protocol::check_health(const System& s) const {
@@ -118,12 +136,22 @@ BoundaryReport Protocol::compact(System& s, const std::function<void(const Progr
   const double dt = s.model.dt;
   const std::int64_t check = cfg_.safety.check_interval;
   // Porosity depends on the wall gap alone, so the length of compaction is known up front:
-  // the walls stop at the first step with gap < H* = A_grains / ((1 - psi) W).
+  // the walls stop at the first step with gap < H* = A_grains / ((1 - psi) W). They close fast
+  // through the dilute approach, while the gap exceeds H_a (porosity approach_porosity), then
+  // at compaction.wall_speed through the final compaction near jamming.
   const double solid = (1.0 - porosity(s)) * s.walls.width * s.walls.gap();
   const double psi = cfg_.compaction.target_porosity;
   const double target_gap = solid / ((1.0 - psi) * s.walls.width);
-  const double v = st_.compaction_speed;
-  const double planned = std::max(1.0, std::ceil((st_.compaction_y_top - st_.compaction_y_bottom - target_gap) / (2 * v * dt)));
+  const double approach_gap = std::max(target_gap, solid / ((1.0 - cfg_.compaction.approach_porosity) * s.walls.width));
+  const double v_final = cfg_.compaction.wall_speed;
+  // Steps left, for the progress fraction and the sampling interval.
+  const auto steps_left = [&](double gap) {
+    double t = 0.0;
+    if (!st_.approach_done) t += std::max(0.0, gap - approach_gap) / (2.0 * st_.compaction_speed);
+    t += std::max(0.0, std::min(gap, approach_gap) - target_gap) / (2.0 * v_final);
+    return t / dt;
+  };
+  const double planned = std::max(1.0, steps_left(s.walls.gap()));
   const std::int64_t every = std::max<std::int64_t>(1, static_cast<std::int64_t>(planned) / 200);
   const auto report = [&](double fraction) {
     if (progress) progress({st_.phase, 0, s.step, 0.0, record_.samples.empty() ? 0.0 : record_.samples.back().sigma_yy, fraction});
@@ -131,15 +159,26 @@ BoundaryReport Protocol::compact(System& s, const std::function<void(const Progr
 
   if (st_.phase == Phase::Compaction) {
     s.mu = cfg_.compaction.friction;
-    if (st_.phase_step == 0) sample(s);
+    if (st_.phase_step == 0 && !st_.approach_done) sample(s);
     // porosity < psi  <=>  gap < H*: compare the gap, not a fresh O(N) porosity, every step.
+    std::int64_t taken = 0;
     while (s.walls.gap() >= target_gap) {
-      const double shift = v * dt * static_cast<double>(st_.phase_step + 1);
+      if (!st_.approach_done && s.walls.gap() < approach_gap) {
+        // The approach ends: the final stage starts from where the walls are now.
+        st_.approach_done = true;
+        st_.approach_step = s.step;
+        st_.compaction_y_bottom = s.walls.y_bottom;
+        st_.compaction_y_top = s.walls.y_top;
+        st_.compaction_speed = v_final;
+        st_.phase_step = 0;
+      }
+      const double shift = st_.compaction_speed * dt * static_cast<double>(st_.phase_step + 1);
       step(s, st_.compaction_y_bottom + shift, st_.compaction_y_top - shift);
       ++st_.phase_step;
-      if (st_.phase_step % every == 0) {
+      ++taken;
+      if (taken % every == 0) {
         sample(s);
-        report(static_cast<double>(st_.phase_step) / planned);
+        report(1.0 - steps_left(s.walls.gap()) / planned);
       }
       if (s.step % check == 0) check_health(s);
     }
@@ -148,6 +187,11 @@ BoundaryReport Protocol::compact(System& s, const std::function<void(const Progr
     st_.phase_step = 0;
     st_.relax_kinetic0 = kinetic_energy(s);
   }
+  ckpt::Event approach = make_event("compaction_approach_done");
+  approach.with("step", st_.approach_step)
+      .with("approach_speed", cfg_.compaction.approach_speed)
+      .with("approach_porosity", cfg_.compaction.approach_porosity)
+      .with("wall_speed", cfg_.compaction.wall_speed);
   ckpt::Event walls_stopped = make_event("compaction_walls_stopped");
   walls_stopped.with("step", s.step).with("porosity", porosity(s)).with("kinetic_energy", st_.relax_kinetic0);
 
@@ -183,8 +227,9 @@ BoundaryReport Protocol::compact(System& s, const std::function<void(const Progr
   // Cycling starts here: strain is measured from this height (Sec. II).
   st_.height0 = s.walls.gap();
   st_.center = 0.5 * (s.walls.y_bottom + s.walls.y_top);
+  // The constant rate of P_ref, a whole number of steps per sample (the rate of the first
+  // interval of every branch is set from its first sample: steer_interval).
   st_.strain_rate = strain_rate_for(cfg_);
-  // A whole number of steps per sample, so every sample sits exactly on the strain grid.
   const std::int64_t S = cfg_.loading.samples_per_branch;
   const double steps_needed = cfg_.loading.max_strain / (st_.strain_rate * dt);
   st_.branch_steps = S * std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(steps_needed / static_cast<double>(S))));
@@ -194,17 +239,21 @@ BoundaryReport Protocol::compact(System& s, const std::function<void(const Progr
   done.with("strain_rate", st_.strain_rate)
       .with("wall_speed", wall_speed())
       .with("branch_steps", st_.branch_steps)
+      .with("rate_control", cfg_.loading.rate_control)
       .with("dt", dt);
-  BoundaryReport r{Boundary::CompactionDone, {walls_stopped, done}, false};
+  BoundaryReport r{Boundary::CompactionDone, {}, false};
+  if (st_.approach_step >= 0) r.events.push_back(approach);
+  r.events.push_back(walls_stopped);
+  r.events.push_back(done);
   add_integrator_stats(r, s);
   return r;
 }
 
 BoundaryReport Protocol::branch(System& s, const std::function<void(const Progress&)>& progress) {
   const bool loading = st_.phase == Phase::Loading;
-  const std::int64_t nb = st_.branch_steps;
-  const std::int64_t every = nb / cfg_.loading.samples_per_branch;
+  const std::int64_t S = cfg_.loading.samples_per_branch;
   const double emax = cfg_.loading.max_strain;
+  const double dt = s.model.dt;
   const std::int64_t check = cfg_.safety.check_interval;
   s.mu = st_.friction;
   if (st_.phase_step == 0) {
@@ -213,18 +262,29 @@ BoundaryReport Protocol::branch(System& s, const std::function<void(const Progre
       record_ = CycleRecord{};
     }
     sample(s);
+    st_.interval = 0;
+    st_.interval_start = 0;
+    steer_interval(dt);
   }
-  while (st_.phase_step < nb) {
-    const std::int64_t k = st_.phase_step + 1;
-    const double eps = emax * static_cast<double>(loading ? k : nb - k) / static_cast<double>(nb);
+  // Interval j of the branch covers the strain fraction [j, j + 1] / S in interval_steps
+  // steps; the walls' positions follow from (j, k) alone, so no error accumulates.
+  while (st_.interval < S) {
+    const std::int64_t n = st_.interval_steps;
+    const std::int64_t k = st_.phase_step - st_.interval_start + 1;  // 1 .. n
+    const double u = (static_cast<double>(st_.interval) + static_cast<double>(k) / static_cast<double>(n)) /
+                     static_cast<double>(S);
+    const double eps = emax * (loading ? u : 1.0 - u);
     const double H = st_.height0 * (1.0 - eps);
     step(s, st_.center - 0.5 * H, st_.center + 0.5 * H);
     ++st_.phase_step;
     if (s.step % check == 0) check_health(s);
-    if (st_.phase_step % every == 0) {
+    if (k == n) {
+      ++st_.interval;
+      st_.interval_start = st_.phase_step;
       sample(s);
+      if (st_.interval < S) steer_interval(dt);
       if (progress) {
-        const double f = (static_cast<double>(st_.phase_step) / static_cast<double>(nb) + (loading ? 0.0 : 1.0)) / 2.0;
+        const double f = (static_cast<double>(st_.interval) / static_cast<double>(S) + (loading ? 0.0 : 1.0)) / 2.0;
         progress({st_.phase, st_.cycle, s.step, record_.samples.back().eps_yy, record_.samples.back().sigma_yy, f});
       }
     }
@@ -289,12 +349,13 @@ ckpt::Event Protocol::cycle_completed_event(const System& s) {
   // at the peak and at half the maximum strain of the loading branch.
   const auto inertial = [&](const Sample& m) {
     const double P = 0.5 * (m.sigma_xx + m.sigma_yy);
-    return P > 0 ? st_.strain_rate * 2.0 * cfg_.packing.mean_radius * std::sqrt(cfg_.packing.density / P) : -1.0;
+    return P > 0 ? m.strain_rate * 2.0 * cfg_.packing.mean_radius * std::sqrt(cfg_.packing.density / P) : -1.0;
   };
   const std::size_t S = static_cast<std::size_t>(cfg_.loading.samples_per_branch);
   ckpt::Event e = make_event("cycle_completed");
   e.with("cycle", st_.cycle)
       .with("step", s.step)
+      .with("steps", s.step - smp.front().step)
       .with("sigma_yy_peak", smp.size() > S ? smp[S].sigma_yy : 0.0)
       .with("loop_area", area)
       .with("loop_distance", st_.last_loop_distance)

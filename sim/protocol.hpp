@@ -29,6 +29,7 @@ struct Sample {
   std::int64_t step = 0;
   double time = 0, eps_yy = 0, sigma_xx = 0, sigma_yy = 0, sigma_xy = 0;
   double wall_force_bottom = 0, wall_force_top = 0, porosity = 0, coordination = 0, kinetic_energy = 0;
+  double strain_rate = 0;  // of the interval that ends at this sample [1/s]; 0 outside the cycles
   std::int64_t phase = 0;  // 0 compaction/relaxation, 1 loading, 2 unloading
 };
 
@@ -38,12 +39,18 @@ struct ProtocolState {
   std::int64_t cycle = 0;          // 0 before cycling; k during and after cycle k
   std::int64_t phase_step = 0;     // steps taken in the current phase / branch
   double friction = 0;             // mu of the cycles
-  // Compaction: each wall's start position and speed; relaxation: KE when the walls stopped.
+  // Compaction: each wall's position and speed at the start of the stage (approach, then the
+  // final compaction); relaxation: KE when the walls stopped.
   double compaction_y_bottom = 0, compaction_y_top = 0, compaction_speed = 0;
+  bool approach_done = false;
+  std::int64_t approach_step = -1;  // step at which the walls slowed down (-1: not yet)
   double relax_kinetic0 = 0;
-  // Cycling: reference height H0 and centre, branch length in steps, strain rate.
+  // Cycling: reference height H0 and centre; a branch is samples_per_branch intervals of
+  // equal strain, interval `interval` (0-based) began at phase_step `interval_start` and takes
+  // `interval_steps` steps at `strain_rate` (steered by loading.rate_control at each sample).
   double height0 = 0, center = 0, strain_rate = 0;
-  std::int64_t branch_steps = 0;
+  std::int64_t branch_steps = 0;   // steps of a branch at the constant rate of P_ref
+  std::int64_t interval = 0, interval_start = 0, interval_steps = 0;
   double last_loop_distance = -1;  // < 0 before two loops exist
   std::vector<double> previous_loop;  // sigma_yy of the last complete loop [Pa]
   std::string rng_state;
@@ -111,6 +118,9 @@ class Protocol {
   BoundaryReport compact(System& s, const std::function<void(const Progress&)>& progress);
   BoundaryReport branch(System& s, const std::function<void(const Progress&)>& progress);
   void sample(System& s);
+  // The strain rate of the next sample interval from the last sample, rounded to a whole
+  // number of steps so that every sample sits exactly on the strain grid.
+  void steer_interval(double dt);
   void check_health(const System& s) const;
   void capture_peak(const System& s);
   ckpt::Event cycle_completed_event(const System& s);
@@ -121,7 +131,9 @@ class Protocol {
   std::unique_ptr<Integrator> integrator_;
 };
 
-// Strain rate from the inertial-number target: I = rate * 2 Rav * sqrt(rho / P_ref).
+// Strain rate from the inertial-number target at pressure P: I = rate * 2 Rav * sqrt(rho / P).
+double strain_rate_for(const Config& c, double pressure);
+// ... at the reference pressure P_ref.
 double strain_rate_for(const Config& c);
 
 }  // namespace gs

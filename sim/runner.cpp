@@ -153,8 +153,14 @@ class Driver {
     const auto progress = [&](const Progress& p) { view_.update(p, start_step); };
     try {
       while (!proto.finished()) {
-        view_.set_steps_per_cycle(2.0 * static_cast<double>(proto.state().branch_steps));
+        // ETA: the last cycle's length once one exists (the inertial rate control makes it
+        // shorter than two constant-rate branches).
+        view_.set_steps_per_cycle(last_cycle_steps_ > 0 ? last_cycle_steps_
+                                                        : 2.0 * static_cast<double>(proto.state().branch_steps));
         BoundaryReport r = proto.advance(s, progress);
+        if (r.kind == Boundary::CycleCompleted)
+          for (const auto& e : r.events)
+            if (e.type == "cycle_completed") last_cycle_steps_ = number(e, "steps");
         if (r.kind == Boundary::CyclePeak) {
           for (auto& e : r.events) journal_.append(e);
           continue;
@@ -265,6 +271,7 @@ class Driver {
   RunOptions opt_;
   ckpt::Journal journal_;
   ProgressView view_;
+  double last_cycle_steps_ = 0;  // steps of the last completed cycle (ETA)
   std::string rng_state_;
 };
 

@@ -35,7 +35,7 @@ std::vector<double> sized_doubles(const ckpt::Group& g, const std::string& where
 
 ckpt::Group samples_group(const std::vector<Sample>& smp) {
   std::vector<std::int64_t> step, phase;
-  std::vector<double> t, e, sxx, syy, sxy, wb, wt, por, z, ke;
+  std::vector<double> t, e, sxx, syy, sxy, wb, wt, por, z, ke, rate;
   for (const Sample& m : smp) {
     step.push_back(m.step);
     phase.push_back(m.phase);
@@ -49,11 +49,12 @@ ckpt::Group samples_group(const std::vector<Sample>& smp) {
     por.push_back(m.porosity);
     z.push_back(m.coordination);
     ke.push_back(m.kinetic_energy);
+    rate.push_back(m.strain_rate);
   }
   ckpt::Group g;
   g.columns = {{"step", step}, {"phase", phase}, {"time", t}, {"eps_yy", e}, {"sigma_xx", sxx},
                {"sigma_yy", syy}, {"sigma_xy", sxy}, {"wall_force_bottom", wb}, {"wall_force_top", wt},
-               {"porosity", por}, {"coordination", z}, {"kinetic_energy", ke}};
+               {"porosity", por}, {"coordination", z}, {"kinetic_energy", ke}, {"strain_rate", rate}};
   return g;
 }
 
@@ -90,8 +91,12 @@ ckpt::Checkpoint make_checkpoint(const System& s, const ProtocolState& p, const 
                       {"step", s.step}, {"time", s.time}, {"dt", s.model.dt}, {"friction", p.friction},
                       {"mu_now", s.mu}, {"compaction_y_bottom", p.compaction_y_bottom},
                       {"compaction_y_top", p.compaction_y_top}, {"compaction_speed", p.compaction_speed},
+                      {"approach_done", static_cast<std::int64_t>(p.approach_done)},
+                      {"approach_step", p.approach_step},
                       {"relax_kinetic0", p.relax_kinetic0}, {"height0", p.height0}, {"center", p.center},
                       {"strain_rate", p.strain_rate}, {"branch_steps", p.branch_steps},
+                      {"interval", p.interval}, {"interval_start", p.interval_start},
+                      {"interval_steps", p.interval_steps},
                       {"last_loop_distance", p.last_loop_distance}, {"rng_state", p.rng_state},
                       {"finish_reason", p.finish_reason}};
   proto.columns = {{"previous_loop_sigma_yy", p.previous_loop}};
@@ -153,11 +158,16 @@ Restored restore(const ckpt::Checkpoint& c, const Config& cfg, const std::string
   p.compaction_y_bottom = pg.real("compaction_y_bottom", pw);
   p.compaction_y_top = pg.real("compaction_y_top", pw);
   p.compaction_speed = pg.real("compaction_speed", pw);
+  p.approach_done = pg.integer("approach_done", pw) != 0;
+  p.approach_step = pg.integer("approach_step", pw);
   p.relax_kinetic0 = pg.real("relax_kinetic0", pw);
   p.height0 = pg.real("height0", pw);
   p.center = pg.real("center", pw);
   p.strain_rate = pg.real("strain_rate", pw);
   p.branch_steps = pg.integer("branch_steps", pw);
+  p.interval = pg.integer("interval", pw);
+  p.interval_start = pg.integer("interval_start", pw);
+  p.interval_steps = pg.integer("interval_steps", pw);
   p.last_loop_distance = pg.real("last_loop_distance", pw);
   p.rng_state = pg.text("rng_state", pw);
   p.finish_reason = pg.text("finish_reason", pw);

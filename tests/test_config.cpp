@@ -101,8 +101,8 @@ TEST(Config, EveryKeyHasAUnitRangeAndMeaning) {
 }
 
 TEST(Config, TableCoversEveryFieldOfConfig) {
-  // Config has 42 fields (9 sections); a field without a row would never be read or written.
-  EXPECT_EQ(parameter_table().size(), 42u);
+  // Config has 45 fields (9 sections); a field without a row would never be read or written.
+  EXPECT_EQ(parameter_table().size(), 45u);
   std::set<std::string> keys;
   for (const ParameterInfo& p : parameter_table()) keys.insert(p.key);
   EXPECT_EQ(keys.size(), parameter_table().size()) << "duplicate keys";

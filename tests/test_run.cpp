@@ -56,7 +56,7 @@ TEST_F(RunTest, FullProtocolWritesOneVerifiedCheckpointPerCycleAndAJournal) {
     EXPECT_TRUE(fs::exists(*reference_ / "checkpoints" / ("cycle-000" + std::to_string(k) + ".xmf")));
   }
   std::vector<std::string> expected = {
-      "run_started", "packing_generated", "compaction_walls_stopped", "compaction_done",
+      "run_started", "packing_generated", "compaction_approach_done", "compaction_walls_stopped", "compaction_done",
       "cycle_peak", "cycle_completed", "cycle_peak", "cycle_completed", "cycle_peak", "cycle_completed"};
   // The run ends at cycle 3 either way (min = max = 3); the limit-cycle event tells whether
   // the loop had also become stationary.
