@@ -1,6 +1,7 @@
 #include "sim/protocol.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -75,6 +76,7 @@ void Protocol::add_integrator_stats(BoundaryReport& r, const System& s) {
 }
 
 void Protocol::sample(System& s) {
+  const auto t0 = std::chrono::steady_clock::now();
   const Stress sig = contact_stress(s);
   const WallLoad w = wall_load(s);
   Sample m;
@@ -92,6 +94,7 @@ void Protocol::sample(System& s) {
   m.phase = st_.phase == Phase::Loading ? 1 : st_.phase == Phase::Unloading ? 2 : 0;
   m.strain_rate = m.phase != 0 ? st_.strain_rate : 0.0;
   record_.samples.push_back(m);
+  sampling_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void Protocol::steer_interval(double dt) {

@@ -109,6 +109,8 @@ class Protocol {
   bool finished() const { return st_.phase == Phase::Finished; }
   double wall_speed() const { return 0.5 * st_.strain_rate * st_.height0; }
   Integrator& integrator() { return *integrator_; }
+  // Wall-clock seconds this process spent taking samples (overhead accounting).
+  double sampling_seconds() const { return sampling_seconds_; }
 
  private:
   // One time step by the integrator; its failures become NumericalFailure.
@@ -129,6 +131,7 @@ class Protocol {
   ProtocolState st_;
   CycleRecord record_;
   std::unique_ptr<Integrator> integrator_;
+  double sampling_seconds_ = 0;
 };
 
 // Strain rate from the inertial-number target at pressure P: I = rate * 2 Rav * sqrt(rho / P).

@@ -150,6 +150,7 @@ class Driver {
 
   int loop(System& s, Protocol& proto) {
     const std::int64_t start_step = s.step;
+    const auto loop_start = std::chrono::steady_clock::now();
     const auto progress = [&](const Progress& p) { view_.update(p, start_step); };
     try {
       while (!proto.finished()) {
@@ -171,6 +172,7 @@ class Driver {
         const std::int64_t cycle = proto.state().cycle;
         const std::string name = checkpoint_name(cycle);
         const fs::path file = dir_ / "checkpoints" / name;
+        const auto persist0 = std::chrono::steady_clock::now();
         proto.state().rng_state = rng_state_;
         ckpt::Checkpoint c = make_checkpoint(s, proto.state(), proto.record(), info_);
         const auto t0 = std::chrono::steady_clock::now();
@@ -190,11 +192,13 @@ class Driver {
         main_event.with("checkpoint", "checkpoints/" + name).with("digest", digest)
             .with("write_seconds", write_s).with("bytes", static_cast<std::int64_t>(fs::file_size(file)));
         for (auto& e : r.events) journal_.append(e);
+        persist_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - persist0).count();
         report(r.kind, main_event, name);
         if (r.finished) {
           ckpt::Event fin = make_event("run_finished");
           fin.with("reason", proto.state().finish_reason).with("cycles", cycle).with("step", s.step)
               .with("checkpoint", "checkpoints/" + name);
+          with_timing(fin, proto, loop_start);
           journal_.append(fin);
           view_.line("finished: " + proto.state().finish_reason + " after cycle " + std::to_string(cycle) +
                      "; checkpoints in " + (dir_ / "checkpoints").string());
@@ -203,6 +207,7 @@ class Driver {
         if (opt_.stop_after_cycle >= 0 && cycle >= opt_.stop_after_cycle) {
           ckpt::Event stop = make_event("run_stopped");
           stop.with("reason", std::string("--max-cycles")).with("cycle", cycle).with("step", s.step);
+          with_timing(stop, proto, loop_start);
           journal_.append(stop);
           view_.line("stopped after cycle " + std::to_string(cycle) + " (--max-cycles); continue with: granular-sim resume " +
                      dir_.string());
@@ -224,6 +229,17 @@ class Driver {
   void set_rng_state(std::string s) { rng_state_ = std::move(s); }
 
  private:
+  // Where this process's time went (informational, like wall_time: never in a checkpoint):
+  // the whole loop, the samples (stress, porosity, Z, energy), and the persistence of each
+  // boundary (checkpoint build, write, read-back verification, XDMF, journal).
+  void with_timing(ckpt::Event& e, const Protocol& proto, std::chrono::steady_clock::time_point start) const {
+    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    e.with("seconds", total)
+        .with("sampling_seconds", proto.sampling_seconds())
+        .with("checkpoint_seconds", persist_seconds_)
+        .with("overhead_fraction", total > 0 ? (proto.sampling_seconds() + persist_seconds_) / total : 0.0);
+  }
+
   // A checkpoint that cannot be written (disk full, read-only directory) ends the run with
   // exit code 1; the previous checkpoint and the journal stay valid, so the run can resume.
   int storage_failure(const System& s, const std::string& what) {
@@ -272,6 +288,7 @@ class Driver {
   ckpt::Journal journal_;
   ProgressView view_;
   double last_cycle_steps_ = 0;  // steps of the last completed cycle (ETA)
+  double persist_seconds_ = 0;   // checkpoints and journal at boundaries, this process
   std::string rng_state_;
 };
 
