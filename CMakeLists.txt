@@ -14,6 +14,13 @@ option(GS_WITH_SUNDIALS "Build the SUNDIALS validation integrators (ARKODE, CVOD
 option(GS_BUILD_TESTS   "Build the GoogleTest suite" ON)
 option(GS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(GS_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+# MPI for granular-sweep's dynamic distribution of runs over ranks (Open MPI from Debian).
+find_package(MPI QUIET COMPONENTS CXX)
+option(GS_WITH_MPI "Build granular-sweep's MPI mode (default ON when MPI is found)" ${MPI_CXX_FOUND})
+if(GS_WITH_MPI AND NOT MPI_CXX_FOUND)
+  message(STATUS "MPI not found: granular-sweep is built without its MPI mode")
+  set(GS_WITH_MPI OFF)
+endif()
 
 # Sanitizers for the test suite (scripts/sanitize): e.g. -DGS_SANITIZE=address,undefined
 set(GS_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for every target (empty: none)")
@@ -51,6 +58,7 @@ configure_file(sim/version.hpp.in ${CMAKE_BINARY_DIR}/generated/gs/version.hpp @
 add_subdirectory(checkpoints)
 add_subdirectory(sim)
 add_subdirectory(analyzer)
+add_subdirectory(sweep)
 if(GS_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -8,7 +8,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <fstream>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -21,16 +23,12 @@
 
 #include <CLI/CLI.hpp>
 
-#include "analyzer/clusters.hpp"
-#include "analyzer/fabric.hpp"
-#include "analyzer/hysteresis.hpp"
-#include "analyzer/modulus.hpp"
-#include "analyzer/network.hpp"
-#include "analyzer/orientation.hpp"
+#include "analyzer/analyze.hpp"
+#include "analyzer/ensemble.hpp"
 #include "analyzer/output.hpp"
-#include "analyzer/packing.hpp"
 #include "analyzer/report.hpp"
 #include "analyzer/run_data.hpp"
+#include "checkpoints/journal.hpp"
 #include "checkpoints/checkpoint.hpp"
 #include "gs/version.hpp"
 
@@ -40,7 +38,8 @@ using namespace gs::analysis;
 namespace {
 
 struct Options {
-  fs::path run, out;
+  fs::path run, out, sweep;
+  double k_stress = std::nan("");
   std::string cycle = "last";
   std::optional<double> tolerance;
   std::vector<double> fit_window{0.1, 1.0};
@@ -48,80 +47,22 @@ struct Options {
   bool figures = true;
 };
 
-struct BadInput : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-const Cycle& choose_cycle(const RunData& run, const std::string& which) {
-  const Cycle& last = run.cycles.back();
-  if (last.cycle < 1)
-    throw BadInput("run " + run.dir.string() + ": no loading cycle yet (only " + last.file.filename().string() +
-                   ", the compaction)");
-  if (which == "last") return last;
-  std::int64_t n = -1;
-  try {
-    std::size_t used = 0;
-    n = std::stoll(which, &used);
-    if (used != which.size()) n = -1;
-  } catch (const std::exception&) {
-    n = -1;
-  }
-  if (n < 0) throw BadInput("--cycle " + which + ": expected a cycle number or 'last'");
-  char name[32];
-  std::snprintf(name, sizeof name, "cycle-%04lld.h5", static_cast<long long>(n));
-  const std::string file = (run.dir / "checkpoints" / name).string();
-  if (n == 0) throw BadInput("--cycle 0: " + file + " is the compaction, it has no loading cycle and no group /peak");
-  for (const Cycle& c : run.cycles)
-    if (c.cycle == n) return c;
-  throw BadInput("--cycle " + which + ": no checkpoint " + file + " (the run has cycles " +
-                 std::to_string(std::max<std::int64_t>(1, run.cycles.front().cycle)) + ".." +
-                 std::to_string(last.cycle) + ")");
-}
-
-// The porosity the simulator sampled at the cycle's maximum compression.
-double sample_porosity_at_peak(const Samples& s) {
-  std::optional<std::size_t> at;
-  for (std::size_t k = 0; k < s.size(); ++k)
-    if (s.phase[k] == kLoading && (!at || s.eps_yy[k] >= s.eps_yy[*at])) at = k;
-  return at ? s.porosity[*at] : std::nan("");
-}
-
-void add_run(const RunData& run, const Cycle& chosen, Report& r) {
-  const RunParameters& p = run.parameters;
-  r.scalar("run", "grains", static_cast<double>(p.grains), "1", "grains N");
-  r.scalar("run", "polydispersity", p.polydispersity, "1", "polydispersity delta: radii uniform in Rav [1-delta, 1+delta]");
-  r.scalar("run", "friction", p.friction, "1", "micro friction mu during cycling");
-  r.scalar("run", "mean_radius", p.mean_radius, "m", "mean grain radius Rav");
-  r.scalar("run", "max_strain", p.max_strain, "1", "eps_yy at the peak of each cycle");
-  r.scalar("run", "normal_stiffness", p.normal_stiffness, "Pa", "k_n (N/m per m of thickness)");
-  r.scalar("run", "tangential_stiffness", p.tangential_stiffness, "Pa", "k_s (N/m per m of thickness)");
-  r.scalar("run", "loop_tolerance", p.loop_tolerance, "1", "the run's own limit-cycle tolerance (loading.loop_tolerance)");
-  r.scalar("run", "first_cycle", static_cast<double>(run.cycles.front().cycle), "1", "first checkpoint's cycle");
-  r.scalar("run", "last_cycle", static_cast<double>(run.cycles.back().cycle), "1", "last checkpoint's cycle");
-  r.scalar("run", "analysed_cycle", static_cast<double>(chosen.cycle), "1",
-           "the cycle whose peak and loading branch are analysed (modulus fit, packing, Sec. IV)");
-  r.text("run", "run_dir", fs::absolute(run.dir).lexically_normal().string());
-  r.text("run", "run_id", run.run_id);
-  r.text("run", "analysed_checkpoint", chosen.file.string());
-  r.text("run", "producer", gs::kProducer);
-}
-
-// The plotting script: beside the binary (installed), else in the source tree; GS_ANALYZER_PLOT
-// overrides both.
-std::optional<fs::path> plot_script() {
-  if (const char* env = std::getenv("GS_ANALYZER_PLOT")) return fs::path(env);
+// The plotting script NAME (plot.py, plot_sweep.py): beside the binary (installed), else in the
+// source tree; GS_ANALYZER_PLOT overrides both for plot.py.
+std::optional<fs::path> plot_script(const std::string& name) {
+  if (const char* env = std::getenv("GS_ANALYZER_PLOT"); env && name == "plot.py") return fs::path(env);
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec && fs::exists(exe.parent_path() / "plot.py")) return exe.parent_path() / "plot.py";
-  const fs::path src = fs::path(GS_ANALYZER_SOURCE_DIR) / "plot.py";
+  if (!ec && fs::exists(exe.parent_path() / name)) return exe.parent_path() / name;
+  const fs::path src = fs::path(GS_ANALYZER_SOURCE_DIR) / name;
   if (fs::exists(src)) return src;
   return std::nullopt;
 }
 
-// Runs python3 plot.py DIR (no shell). Returns an empty string on success, else why not.
-std::string draw_figures(const fs::path& dir) {
-  const std::optional<fs::path> script = plot_script();
-  if (!script) return "analyzer/plot.py not found beside the binary nor in " GS_ANALYZER_SOURCE_DIR;
+// Runs python3 SCRIPT DIR (no shell). Returns an empty string on success, else why not.
+std::string draw_figures(const fs::path& dir, const std::string& name = "plot.py") {
+  const std::optional<fs::path> script = plot_script(name);
+  if (!script) return "analyzer/" + name + " not found beside the binary nor in " GS_ANALYZER_SOURCE_DIR;
   const char* env = std::getenv("GS_PYTHON");
   const std::string python = env && *env ? env : GS_PYTHON;
   std::cout.flush();
@@ -231,13 +172,152 @@ void print_summary(const Report& r, const RunData& run, const Cycle& chosen, std
   }
 }
 
+
+// The newest checkpoint of RUN (what --cycle last analyses) and its verified state digest.
+std::pair<std::string, std::string> last_checkpoint(const fs::path& run) {
+  std::string best;
+  if (fs::is_directory(run / "checkpoints"))
+    for (const auto& e : fs::directory_iterator(run / "checkpoints")) {
+      const std::string n = e.path().filename().string();
+      if (n.size() == 13 && n.rfind("cycle-", 0) == 0 && e.path().extension() == ".h5" && n > best) best = n;
+    }
+  if (best.empty()) return {};
+  const gs::ckpt::Checkpoint c = gs::ckpt::read(run / "checkpoints" / best);
+  const auto d = c.root.find("state_digest");
+  return {"checkpoints/" + best, d == c.root.end() ? "" : std::get<std::string>(d->second)};
+}
+
+bool finished(const fs::path& run) {
+  const fs::path j = run / "journal.jsonl";
+  if (!fs::exists(j)) return false;
+  for (const auto& e : gs::ckpt::read_journal(j).events)
+    if (e.type == "run_finished") return true;
+  return false;
+}
+
+// granular-analyze --sweep DIR: every finished run of DIR/runs/ (analysis cached in
+// RUN/analysis, reused while its cache key matches), then the ensemble into DIR/analysis.
+int analyze_sweep(const Options& o, const AnalyzeOptions& ao) {
+  const fs::path runs_dir = o.sweep / "runs";
+  if (!fs::is_directory(runs_dir)) {
+    std::cerr << "granular-analyze: bad input: --sweep " << o.sweep.string() << ": no directory " << runs_dir.string()
+              << " (not a granular-sweep directory)\n";
+    return 2;
+  }
+  std::vector<fs::path> dirs;
+  for (const auto& e : fs::directory_iterator(runs_dir))
+    if (e.is_directory()) dirs.push_back(e.path());
+  std::sort(dirs.begin(), dirs.end());
+  std::vector<RunAnalysis> analyses;
+  std::string listing = "run\tstate\n";
+  std::size_t reused = 0, computed = 0, skipped = 0;
+  for (const fs::path& dir : dirs) {
+    const std::string name = dir.filename().string();
+    try {
+      if (!finished(dir)) {
+        ++skipped;
+        listing += name + "\tnot finished (not analysed)\n";
+        continue;
+      }
+      const auto [checkpoint, digest] = last_checkpoint(dir);
+      const std::string key = analysis_cache_key(checkpoint, digest, ao);
+      const fs::path cached = dir / "analysis" / "results.h5";
+      RunAnalysis ra{name, {}};
+      bool hit = false;
+      if (fs::exists(cached)) {
+        try {
+          Report r = read_results_h5(cached);
+          const auto t = r.texts.find("run");
+          if (t != r.texts.end() && t->second.count("cache_key") && t->second.at("cache_key") == key) {
+            ra.report = std::move(r);
+            hit = true;
+          }
+        } catch (const gs::ckpt::CheckpointError&) {
+          // a damaged cache is recomputed
+        }
+      }
+      if (!hit) {
+        const RunData run = load_run(dir);
+        ra.report = analyze_run(run, choose_cycle(run, ao.cycle), ao);
+        StagedDirectory staged(dir / "analysis");
+        write_report(ra.report, staged.path());
+        staged.commit();
+        ++computed;
+      } else {
+        ++reused;
+      }
+      listing += name + (hit ? "\tanalysis reused\n" : "\tanalysed\n");
+      analyses.push_back(std::move(ra));
+    } catch (const std::exception& e) {
+      ++skipped;
+      listing += name + "\tskipped: " + e.what() + "\n";
+      std::cerr << "granular-analyze: skipping " << dir.string() << ": " << e.what() << "\n";
+    }
+  }
+  if (analyses.empty()) {
+    std::cerr << "granular-analyze: bad input: --sweep " << o.sweep.string() << ": no finished run in " << runs_dir.string()
+              << "\n";
+    return 2;
+  }
+  EnsembleOptions eo;
+  eo.k_stress = o.k_stress;
+  Report ensemble = aggregate(analyses, eo);
+  // Row r of ensemble/runs is analyses[r]: its name in the texts.
+  for (std::size_t r = 0; r < analyses.size(); ++r) ensemble.text("runs", std::to_string(r), analyses[r].name);
+  const fs::path out = o.out.empty() ? o.sweep / "analysis" : o.out;
+  try {
+    StagedDirectory staged(out);
+    write_report(ensemble, staged.path());
+    {
+      std::ofstream f(staged.path() / "runs.tsv");
+      f << listing;
+    }
+    std::string figures_problem;
+    if (o.figures) figures_problem = draw_figures(staged.path(), "plot_sweep.py");
+    staged.commit();
+    const Scalar& ks = ensemble.scalars["ensemble"]["k_stress"];
+    std::cout << "sweep " << o.sweep.string() << ": " << analyses.size() << " runs analysed (" << computed << " computed, "
+              << reused << " reused from RUN/analysis), " << skipped << " skipped; "
+              << static_cast<long long>(ensemble.scalars["ensemble"]["points"].value) << " (delta, mu) points; "
+              << "K_at_stress at sigma_yy = " << sci(ks.value) << " Pa\n";
+    const Table& pts = ensemble.tables.at("ensemble/points");
+    const auto col = [&](const std::string& n) -> const std::vector<double>& {
+      for (std::size_t c = 0; c < pts.names.size(); ++c)
+        if (pts.names[c] == n) return pts.columns[c];
+      throw std::logic_error("no column " + n);
+    };
+    std::printf("  delta    mu  runs  K_peak[Pa] (+- sem)      K_at_stress[Pa]        Z       porosity  xi_av/Rav\n");
+    for (std::size_t k = 0; k < pts.rows(); ++k)
+      std::printf("  %5.2f  %4.2f  %4.0f  %.4g (+- %-8.2g)  %.4g (+- %-8.2g)  %6.3f  %8.4f  %8.4f\n", col("delta")[k],
+                  col("mu")[k], col("runs")[k], col("K_peak_mean")[k], col("K_peak_sem")[k], col("K_at_stress_mean")[k],
+                  col("K_at_stress_sem")[k], col("Z_mean")[k], col("porosity_mean")[k], col("xi_av_over_Rav_mean")[k]);
+    std::cout << "written: " << staged.final_path().string() << " (summary.json, results.h5, runs.tsv, "
+              << ensemble.tables.size() << " CSV tables" << (o.figures && figures_problem.empty() ? ", figures/*.png" : "")
+              << ")\n";
+    if (o.figures && !figures_problem.empty())
+      std::cerr << "granular-analyze: figures not drawn: " << figures_problem << "; the data are written\n";
+  } catch (const std::exception& e) {
+    std::cerr << "granular-analyze: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   Options o;
   CLI::App app{"granular-analyze: the measures of Petit & Medina (Secs. III-IV) from a granular-sim run directory.\n"
                "Writes summary.json, one CSV per table, results.h5 and PNG figures into --out (docs/ANALYSIS.md)."};
-  app.add_option("run", o.run, "Run directory (RUN/checkpoints/cycle-NNNN.h5)")->required();
+  app.add_option("run", o.run, "Run directory (RUN/checkpoints/cycle-NNNN.h5)");
+  app.add_option("--sweep", o.sweep,
+                 "A granular-sweep directory instead of RUN: analyse every finished run (cached in RUN/analysis) and "
+                 "write the ensemble (means, standard deviations, standard errors per (delta, mu)) and the paper's "
+                 "figures into --out (default DIR/analysis)");
+  app.add_option("--k-stress", o.k_stress,
+                 "With --sweep: sigma_yy [Pa] at which K_at_stress is read on each run's loading branch (default: half "
+                 "the smallest peak sigma_yy of the ensemble)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--cycle", o.cycle, "Cycle whose peak and loading branch are analysed: a number or 'last'")
       ->capture_default_str();
   app.add_option("--out", o.out, "Output directory (default RUN/analysis); replaced atomically");
@@ -266,6 +346,17 @@ int main(int argc, char** argv) {
               << ": expected 0 <= LO < HI\n";
     return 2;
   }
+  AnalyzeOptions ao;
+  ao.cycle = o.cycle;
+  ao.tolerance = o.tolerance;
+  ao.modulus.fit_lo = o.fit_window[0];
+  ao.modulus.fit_hi = o.fit_window[1];
+  ao.modulus.peak_strain_fraction = o.peak_window;
+  if (o.run.empty() == o.sweep.empty()) {
+    std::cerr << "granular-analyze: give either RUN or --sweep DIR\n" << app.help();
+    return 2;
+  }
+  if (!o.sweep.empty()) return analyze_sweep(o, ao);
   if (o.out.empty()) o.out = o.run / "analysis";
 
   // Read and check everything before writing anything.
@@ -286,21 +377,12 @@ int main(int argc, char** argv) {
   }
 
   Report report;
-  add_run(run, *chosen, report);
-  const double tolerance = o.tolerance ? *o.tolerance : run.parameters.loop_tolerance;
-  add_hysteresis(run, tolerance, report);
-  ModulusOptions mo;
-  mo.fit_lo = o.fit_window[0];
-  mo.fit_hi = o.fit_window[1];
-  mo.peak_strain_fraction = o.peak_window;
-  add_modulus(run, *chosen, mo, report);
-  add_packing(*chosen->peak, sample_porosity_at_peak(chosen->samples), report);
-  // Section IV at the same peak: force network by branch vector (IV.A), orientations and the
-  // fits of Eqs. (2)-(3) (IV.B), and beyond the paper the fabric and the sub-network clusters.
-  add_network(*chosen->peak, report);
-  add_orientation(*chosen->peak, report);
-  add_fabric(*chosen->peak, report);
-  add_clusters(*chosen->peak, report);
+  try {
+    report = analyze_run(run, *chosen, ao);
+  } catch (const gs::ckpt::CheckpointError& e) {
+    std::cerr << "granular-analyze: bad input: " << e.what() << "\n";
+    return 2;
+  }
 
   try {
     StagedDirectory staged(o.out);

@@ -208,6 +208,69 @@ void write_results_h5(const Report& r, const fs::path& file) {
   ckpt::write_atomic(std::move(c), file);
 }
 
+Report read_results_h5(const fs::path& file) {
+  const ckpt::Checkpoint c = ckpt::read(file);
+  Report r;
+  const auto text = [](const ckpt::Attribute& a) {
+    return std::holds_alternative<std::string>(a) ? std::get<std::string>(a) : std::string();
+  };
+  const auto number = [](const ckpt::Attribute& a) {
+    if (const auto* d = std::get_if<double>(&a)) return *d;
+    if (const auto* i = std::get_if<std::int64_t>(&a)) return static_cast<double>(*i);
+    return std::nan("");
+  };
+  const auto split = [](const std::string& s) {
+    std::vector<std::string> out;
+    std::size_t start = 0;
+    if (s.empty()) return out;
+    for (;;) {
+      const auto comma = s.find(',', start);
+      out.push_back(s.substr(start, comma - start));
+      if (comma == std::string::npos) return out;
+      start = comma + 1;
+    }
+  };
+  for (const auto& [key, g] : c.groups) {
+    if (key.rfind("scalars/", 0) == 0) {
+      const std::string rest = key.substr(8);
+      const auto slash = rest.find('/');
+      const std::string section = rest.substr(0, slash);
+      const std::string part = slash == std::string::npos ? "" : rest.substr(slash + 1);
+      for (const auto& [name, a] : g.attributes) {
+        Scalar& s = r.scalars[section][name];
+        if (part.empty()) s.value = number(a);
+        else if (part == "error") s.error = std::isnan(number(a)) ? -1 : number(a);
+        else if (part == "unit") s.unit = text(a);
+        else if (part == "meaning") s.meaning = text(a);
+      }
+      continue;
+    }
+    if (key.rfind("texts/", 0) == 0) {
+      for (const auto& [name, a] : g.attributes) r.texts[key.substr(6)][name] = text(a);
+      continue;
+    }
+    const auto cols = g.attributes.find("columns");
+    if (cols == g.attributes.end()) continue;
+    Table t;
+    const auto d = g.attributes.find("description");
+    if (d != g.attributes.end()) t.description = text(d->second);
+    const std::vector<std::string> names = split(text(cols->second));
+    const auto u = g.attributes.find("units");
+    std::vector<std::string> units = u == g.attributes.end() ? std::vector<std::string>() : split(text(u->second));
+    units.resize(names.size());
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      const auto col = g.columns.find(names[k]);
+      if (col == g.columns.end()) throw ckpt::CheckpointError(file.string(), "/" + key + "/" + names[k], "missing column");
+      std::vector<double> v;
+      if (const auto* dv = std::get_if<std::vector<double>>(&col->second)) v = *dv;
+      else for (const auto i : std::get<std::vector<std::int64_t>>(col->second)) v.push_back(static_cast<double>(i));
+      t.add(names[k], units[k], std::move(v));
+    }
+    r.tables[key] = std::move(t);
+  }
+  return r;
+}
+
 void write_report(const Report& r, const fs::path& dir) {
   for (const auto& [name, t] : r.tables) check_table(name, t);
   std::error_code ec;

@@ -28,6 +28,10 @@ void write_csv(const Table& t, const std::filesystem::path& file);
 // attributes of /texts/SECTION.
 void write_results_h5(const Report& r, const std::filesystem::path& file);
 
+// The inverse of write_results_h5: a Report from results.h5 (verified by ckpt::read). Throws
+// ckpt::CheckpointError naming the file.
+Report read_results_h5(const std::filesystem::path& file);
+
 // All three into dir: summary.json, results.h5 and NAME.csv per table (a slash in NAME makes a
 // subdirectory, as in the HDF5 file). Throws std::runtime_error naming the file on failure,
 // std::logic_error for a table whose columns differ in length.

@@ -22,6 +22,8 @@ foreach(src IN LISTS gs_test_sources)
     target_link_libraries(${name} PRIVATE gs_checkpoints)
   elseif(name MATCHES "^test_config")
     target_link_libraries(${name} PRIVATE gs_config)
+  elseif(name MATCHES "^test_sweep")
+    target_link_libraries(${name} PRIVATE gs_sweep)
   elseif(name MATCHES "^test_analy(sis|ze)_")
     # The analyzer's tests link the analysis library only, never the engine.
     target_link_libraries(${name} PRIVATE gs_analysis)
@@ -37,6 +39,15 @@ endif()
 # The analyzer's end-to-end test makes a run with the simulator, then analyses it.
 if(TARGET test_analyze_cli)
   add_dependencies(test_analyze_cli granular-analyze granular-sim)
+endif()
+
+# The sweep's end-to-end tests run the sweep binary (and mpirun, when the build has MPI).
+if(TARGET test_sweep_cli)
+  add_dependencies(test_sweep_cli granular-sweep granular-analyze)
+  target_link_libraries(test_sweep_cli PRIVATE gs_checkpoints)
+  if(GS_WITH_MPI AND MPIEXEC_EXECUTABLE)
+    target_compile_definitions(test_sweep_cli PRIVATE GS_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  endif()
 endif()
 
 # Kill anywhere (a short soak; scripts/soak runs a long one).

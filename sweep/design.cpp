@@ -1,0 +1,387 @@
+#include "sweep/design.hpp"
+
+#include <unistd.h>
+#include <xxhash.h>
+
+#include <algorithm>
+#include <cinttypes>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "sim/snapshot.hpp"
+
+namespace fs = std::filesystem;
+
+namespace gs::sweep {
+namespace {
+
+// Short names of the paper's axes in point names; other keys use their last component.
+const std::map<std::string, std::string> kLabels = {
+    {"packing.polydispersity", "delta"}, {"contact.friction", "mu"}, {"packing.grains", "N"}};
+// The naming (and enumeration) order: the paper's axes first, the others by key.
+int axis_rank(const std::string& key) {
+  if (key == "packing.polydispersity") return 0;
+  if (key == "contact.friction") return 1;
+  return 2;
+}
+
+std::string read_file(const fs::path& file, const std::string& what) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) throw SweepError(file.string() + ": " + what + " does not exist or is not a file");
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  if (!in) throw SweepError(file.string() + ": " + what + " cannot be read");
+  return os.str();
+}
+
+toml::table parse_toml(const std::string& text, const std::string& file) {
+  try {
+    return toml::parse(text, file);
+  } catch (const toml::parse_error& err) {
+    const auto& at = err.source().begin;
+    throw SweepError(file + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) +
+                     ": TOML syntax error: " + std::string(err.description()));
+  }
+}
+
+std::string node_text(const toml::node& n) {
+  std::ostringstream os;
+  n.visit([&](const auto& v) { os << v; });
+  return os.str();
+}
+
+// A value as it appears in a directory name: digits, letters, '.', '+', '-' only.
+std::string value_name(const toml::node& n, bool exact) {
+  char buf[64];
+  if (const auto* d = n.as_floating_point()) {
+    std::snprintf(buf, sizeof buf, exact ? "%.17g" : "%g", d->get());
+    return buf;
+  }
+  if (const auto* i = n.as_integer()) return std::to_string(i->get());
+  if (const auto* b = n.as_boolean()) return b->get() ? "true" : "false";
+  std::string s = n.is_string() ? n.as_string()->get() : node_text(n);
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '+' && c != '-') c = '-';
+  return s;
+}
+
+bool is_config_key(const std::string& key) {
+  for (const ParameterInfo& p : parameter_table())
+    if (p.key == key) return true;
+  return false;
+}
+
+std::string hex128(const XXH128_hash_t& h) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%016" PRIx64 "%016" PRIx64, static_cast<std::uint64_t>(h.high64),
+                static_cast<std::uint64_t>(h.low64));
+  return buf;
+}
+
+// Sets section.field of `t` to `value` (a copy), creating the section.
+void set_key(toml::table& t, const std::string& key, const toml::node& value) {
+  const auto dot = key.find('.');
+  const std::string section = key.substr(0, dot), field = key.substr(dot + 1);
+  if (!t[section].is_table()) t.insert_or_assign(section, toml::table{});
+  toml::table& s = *t[section].as_table();
+  value.visit([&](const auto& v) { s.insert_or_assign(field, v); });
+}
+
+std::string json_escape(const std::string& s) {
+  std::string o;
+  for (const char c : s) {
+    switch (c) {
+      case '"': o += "\\\""; break;
+      case '\\': o += "\\\\"; break;
+      case '\n': o += "\\n"; break;
+      case '\t': o += "\\t"; break;
+      case '\r': o += "\\r"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char b[8];
+          std::snprintf(b, sizeof b, "\\u%04x", c);
+          o += b;
+        } else {
+          o += c;
+        }
+    }
+  }
+  return o;
+}
+
+std::string q(const std::string& s) { return "\"" + json_escape(s) + "\""; }
+
+}  // namespace
+
+std::vector<std::int64_t> parse_point_list(const std::string& text, std::int64_t points) {
+  std::vector<std::int64_t> out;
+  std::set<std::int64_t> seen;
+  const auto bad = [&](const std::string& why) {
+    return SweepError("--points " + text + ": " + why + " (expected indices and ranges in 0.." +
+                      std::to_string(points - 1) + ", e.g. 25,1,13-15)");
+  };
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    long long a = -1, b = -1;
+    char tail = 0;
+    if (std::sscanf(item.c_str(), "%lld-%lld%c", &a, &b, &tail) == 2) {
+    } else if (std::sscanf(item.c_str(), "%lld%c", &a, &tail) == 1) {
+      b = a;
+    } else {
+      throw bad("'" + item + "' is not an index or a range");
+    }
+    if (a < 0 || b < a || b >= points) throw bad("'" + item + "' is out of range");
+    for (long long k = a; k <= b; ++k) {
+      if (!seen.insert(k).second) throw bad("point " + std::to_string(k) + " is given twice");
+      out.push_back(k);
+    }
+  }
+  if (out.empty()) throw bad("no point");
+  return out;
+}
+
+fs::path point_dir(const fs::path& dir, const Point& p) { return dir / "runs" / p.name; }
+
+Design parse_design(const std::string& text, const fs::path& file) {
+  const std::string fname = file.string();
+  Design d;
+  d.file = file;
+  d.text = text;
+  toml::table doc = parse_toml(text, fname);
+  const toml::node* sweep_node = doc.get("sweep");
+  if (!sweep_node || !sweep_node->is_table())
+    throw SweepError(fname + ": missing table [sweep] (the design: packings or seeds, and [sweep.parameters]); "
+                     "a plain configuration file is run with granular-sim run");
+  const toml::table sweep = *sweep_node->as_table();
+  doc.erase("sweep");
+  const auto key_error = [&](const std::string& key, const std::string& what) {
+    return SweepError(fname + ": key 'sweep." + key + "' " + what);
+  };
+  static const std::set<std::string> kKnown = {"name", "base", "packings", "seeds", "first_seed", "parameters"};
+  for (const auto& [k, v] : sweep)
+    if (!kKnown.count(std::string(k.str())))
+      throw key_error(std::string(k.str()), "is unknown: expected name, base, packings, seeds, first_seed, parameters");
+
+  d.name = file.stem().string();
+  if (const toml::node* n = sweep.get("name")) {
+    if (!n->is_string()) throw key_error("name", "must be a string");
+    d.name = n->as_string()->get();
+  }
+
+  // The base: an optional configuration file, overridden key by key by this file's sections.
+  toml::table base;
+  if (const toml::node* n = sweep.get("base")) {
+    if (!n->is_string()) throw key_error("base", "must be a string (a configuration file, relative to " + fname + ")");
+    fs::path b = n->as_string()->get();
+    if (b.is_relative()) b = file.parent_path() / b;
+    d.base_file = b.lexically_normal().string();
+    const std::string btext = read_file(b, "the base configuration (sweep.base)");
+    parse_config(btext, d.base_file);  // its own errors name it
+    base = parse_toml(btext, d.base_file);
+  }
+  for (const auto& [section, node] : doc) {
+    const toml::table* t = node.as_table();
+    if (!t) {  // let the configuration parser name it
+      base.insert_or_assign(section, toml::table{});
+      continue;
+    }
+    for (const auto& [field, value] : *t) set_key(base, std::string(section.str()) + "." + std::string(field.str()), value);
+  }
+  {
+    std::ostringstream os;
+    os << base;
+    parse_config(os.str(), fname);  // the base configuration by itself
+  }
+
+  // Packings.
+  const toml::node* packings = sweep.get("packings");
+  const toml::node* seeds = sweep.get("seeds");
+  if (packings && seeds) throw key_error("packings", "and sweep.seeds are both given: give one of them");
+  if (seeds) {
+    const toml::array* a = seeds->as_array();
+    if (!a || a->empty()) throw key_error("seeds", "must be a non-empty array of non-negative integers");
+    for (const toml::node& s : *a) {
+      if (!s.is_integer() || s.as_integer()->get() < 0)
+        throw key_error("seeds", "must be a non-empty array of non-negative integers, got " + node_text(s));
+      d.seeds.push_back(static_cast<std::uint64_t>(s.as_integer()->get()));
+    }
+    std::set<std::uint64_t> unique(d.seeds.begin(), d.seeds.end());
+    if (unique.size() != d.seeds.size()) throw key_error("seeds", "has a seed twice");
+  } else {
+    std::int64_t n = 1, first = 1;
+    if (packings) {
+      if (!packings->is_integer() || packings->as_integer()->get() < 1 || packings->as_integer()->get() > 100000)
+        throw key_error("packings", "= " + node_text(*packings) + ": expected an integer in [1, 100000] (packings per point)");
+      n = packings->as_integer()->get();
+    }
+    if (const toml::node* f = sweep.get("first_seed")) {
+      if (!f->is_integer() || f->as_integer()->get() < 0) throw key_error("first_seed", "must be a non-negative integer");
+      first = f->as_integer()->get();
+    }
+    for (std::int64_t k = 0; k < n; ++k) d.seeds.push_back(static_cast<std::uint64_t>(first + k));
+  }
+
+  // Axes.
+  if (const toml::node* p = sweep.get("parameters")) {
+    const toml::table* t = p->as_table();
+    if (!t) throw key_error("parameters", "must be a table [sweep.parameters] of \"section.key\" = [values]");
+    for (const auto& [k, v] : *t) {
+      std::string key(k.str());
+      // Unquoted dotted keys (packing.polydispersity = [...]) arrive as nested tables.
+      if (const toml::table* sub = v.as_table()) {
+        if (sub->size() != 1 || !sub->begin()->second.is_array())
+          throw key_error("parameters." + key, "must be \"section.key\" = [values]");
+        key += "." + std::string(sub->begin()->first.str());
+      }
+      const toml::node& vals = v.is_table() ? v.as_table()->begin()->second : v;
+      if (!is_config_key(key))
+        throw key_error("parameters.\"" + key + "\"", "is not a configuration key (granular-sim check --defaults lists them)");
+      if (key == "packing.seed") throw key_error("parameters.\"packing.seed\"", "is not varied here: use sweep.packings or sweep.seeds");
+      const toml::array* a = vals.as_array();
+      if (!a || a->empty()) throw key_error("parameters.\"" + key + "\"", "must be a non-empty array of values");
+      Axis ax;
+      ax.key = key;
+      const auto it = kLabels.find(key);
+      ax.label = it != kLabels.end() ? it->second : key.substr(key.find('.') + 1);
+      for (bool exact : {false, true}) {
+        ax.values.clear();
+        ax.names.clear();
+        for (const toml::node& e : *a) {
+          if (e.is_array() || e.is_table())
+            throw key_error("parameters.\"" + key + "\"", "must be an array of plain values, got " + node_text(e));
+          ax.values.push_back(node_text(e));
+          ax.names.push_back(value_name(e, exact));
+        }
+        std::set<std::string> unique(ax.names.begin(), ax.names.end());
+        if (unique.size() == ax.names.size()) break;
+        if (exact) throw key_error("parameters.\"" + key + "\"", "has a value twice");
+      }
+      d.axes.push_back(std::move(ax));
+    }
+  }
+  std::stable_sort(d.axes.begin(), d.axes.end(), [](const Axis& a, const Axis& b) {
+    return std::pair(axis_rank(a.key), a.key) < std::pair(axis_rank(b.key), b.key);
+  });
+  {
+    std::set<std::string> labels;
+    for (const Axis& a : d.axes) labels.insert(a.label);
+    if (labels.size() != d.axes.size())
+      for (Axis& a : d.axes) {
+        a.label = a.key;
+        std::replace(a.label.begin(), a.label.end(), '.', '-');
+      }
+  }
+
+  // Points, seed-major, the last axis fastest.
+  std::size_t combos = 1;
+  for (const Axis& a : d.axes) combos *= a.values.size();
+  if (combos * d.seeds.size() > 1000000) throw SweepError(fname + ": the design has more than 10^6 points");
+  const std::uint64_t max_seed = *std::max_element(d.seeds.begin(), d.seeds.end());
+  const int seed_width = static_cast<int>(std::to_string(max_seed).size());
+  XXH3_state_t* h = XXH3_createState();
+  XXH3_128bits_reset(h);
+  for (const std::uint64_t seed : d.seeds)
+    for (std::size_t c = 0; c < combos; ++c) {
+      Point p;
+      p.index = static_cast<std::int64_t>(d.points.size());
+      p.seed = seed;
+      p.value.resize(d.axes.size());
+      std::size_t rest = c;
+      for (std::size_t a = d.axes.size(); a-- > 0;) {
+        p.value[a] = rest % d.axes[a].values.size();
+        rest /= d.axes[a].values.size();
+      }
+      toml::table t = base;
+      for (std::size_t a = 0; a < d.axes.size(); ++a) {
+        // Re-parse the value text: the simplest faithful copy of one TOML value.
+        const toml::table v = toml::parse("v = " + d.axes[a].values[p.value[a]]);
+        set_key(t, d.axes[a].key, *v.get("v"));
+        p.name += d.axes[a].label + d.axes[a].names[p.value[a]] + "_";
+      }
+      set_key(t, "packing.seed", toml::value<std::int64_t>(static_cast<std::int64_t>(seed)));
+      char sn[32];
+      std::snprintf(sn, sizeof sn, "seed%0*llu", seed_width, static_cast<unsigned long long>(seed));
+      p.name += sn;
+      std::ostringstream os;
+      os << t;
+      p.config = parse_config(os.str(), fname + " (point " + std::to_string(p.index) + ", " + p.name + ")");
+      p.config_toml = to_toml(p.config);
+      XXH3_128bits_update(h, p.name.data(), p.name.size());
+      XXH3_128bits_update(h, "\n", 1);
+      XXH3_128bits_update(h, p.config_toml.data(), p.config_toml.size());
+      d.points.push_back(std::move(p));
+    }
+  d.digest = hex128(XXH3_128bits_digest(h));
+  XXH3_freeState(h);
+  return d;
+}
+
+Design load_design(const fs::path& file) {
+  return parse_design(read_file(file, "sweep file"), file);
+}
+
+std::string manifest_json(const Design& d) {
+  std::ostringstream o;
+  o << "{\n  \"format\": \"granular-solids-sweep\",\n  \"format_version\": 1,\n";
+  o << "  \"name\": " << q(d.name) << ",\n";
+  o << "  \"design_digest\": " << q(d.digest) << ",\n";
+  o << "  \"sweep_file\": " << q(fs::absolute(d.file).lexically_normal().string()) << ",\n";
+  o << "  \"base_file\": " << q(d.base_file) << ",\n";
+  o << "  \"sweep_text\": " << q(d.text) << ",\n";
+  o << "  \"order\": \"seed-major: every combination of the axes with the first seed, then the next seed; the last axis varies fastest\",\n";
+  o << "  \"axes\": [";
+  for (std::size_t a = 0; a < d.axes.size(); ++a) {
+    o << (a ? ", " : "") << "{\"key\": " << q(d.axes[a].key) << ", \"label\": " << q(d.axes[a].label) << ", \"values\": [";
+    for (std::size_t v = 0; v < d.axes[a].values.size(); ++v) o << (v ? ", " : "") << q(d.axes[a].values[v]);
+    o << "]}";
+  }
+  o << "],\n  \"seeds\": [";
+  for (std::size_t s = 0; s < d.seeds.size(); ++s) o << (s ? ", " : "") << d.seeds[s];
+  o << "],\n  \"points\": [\n";
+  for (std::size_t k = 0; k < d.points.size(); ++k) {
+    const Point& p = d.points[k];
+    o << "    {\"index\": " << p.index << ", \"name\": " << q(p.name) << ", \"dir\": " << q("runs/" + p.name)
+      << ", \"seed\": " << p.seed << ", \"run_id\": " << q(run_id_of(p.config_toml)) << ", \"values\": {";
+    for (std::size_t a = 0; a < d.axes.size(); ++a)
+      o << (a ? ", " : "") << q(d.axes[a].key) << ": " << q(d.axes[a].values[p.value[a]]);
+    o << "}}" << (k + 1 < d.points.size() ? "," : "") << "\n";
+  }
+  o << "  ]\n}\n";
+  return o.str();
+}
+
+void write_or_check_manifest(const Design& d, const fs::path& dir) {
+  const fs::path file = dir / "sweep.json";
+  std::error_code ec;
+  if (fs::exists(file, ec)) {
+    const std::string old = read_file(file, "sweep manifest");
+    const std::string key = "\"design_digest\": \"";
+    const auto at = old.find(key);
+    const std::string digest = at == std::string::npos ? "" : old.substr(at + key.size(), 32);
+    if (digest != d.digest)
+      throw SweepError(file.string() + ": this directory holds another sweep (design_digest " +
+                       (digest.empty() ? std::string("missing") : digest) + ", this design's is " + d.digest +
+                       "); choose a new --out, or rerun with the sweep file that made it");
+    return;
+  }
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw SweepError(dir.string() + ": exists and is not a directory");
+  fs::create_directories(dir / "runs");
+  // Unique temporary name: Slurm array tasks may write the same manifest at the same time.
+  const fs::path tmp = file.string() + ".tmp-" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << manifest_json(d);
+    out.flush();
+    if (!out) throw std::runtime_error(tmp.string() + ": cannot write");
+  }
+  fs::rename(tmp, file);
+}
+
+}  // namespace gs::sweep

@@ -1,0 +1,115 @@
+#include "sweep/execute.hpp"
+
+#include <chrono>
+#include <fstream>
+#include <sstream>
+
+#include "checkpoints/checkpoint.hpp"
+#include "checkpoints/journal.hpp"
+#include "sim/generate.hpp"
+#include "sim/runner.hpp"
+
+namespace fs = std::filesystem;
+
+namespace gs::sweep {
+
+const char* state_name(PointState s) {
+  switch (s) {
+    case PointState::Absent: return "absent";
+    case PointState::Partial: return "partial";
+    case PointState::Finished: return "finished";
+    case PointState::Failed: return "failed";
+  }
+  return "?";
+}
+
+namespace {
+
+// A directory run_new left when it died between making checkpoints/ and writing run.toml.
+bool only_empty_checkpoints_dir(const fs::path& dir) {
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename() != "checkpoints" || !fs::is_directory(e.path()) || !fs::is_empty(e.path())) return false;
+  return true;
+}
+
+}  // namespace
+
+PointStatus point_status(const fs::path& run_dir, const Point& p) {
+  PointStatus st;
+  std::error_code ec;
+  if (!fs::exists(run_dir, ec) || (fs::is_directory(run_dir, ec) && fs::is_empty(run_dir, ec))) return st;
+  if (!fs::is_directory(run_dir, ec)) throw SweepError(run_dir.string() + ": exists and is not a run directory");
+  const fs::path toml = run_dir / "run.toml";
+  if (!fs::exists(toml, ec)) {
+    if (only_empty_checkpoints_dir(run_dir)) return st;  // died before run.toml: start afresh
+    throw SweepError(run_dir.string() + ": not a run directory (no run.toml) but not empty; move it away");
+  }
+  {
+    std::ifstream in(toml, std::ios::binary);
+    std::ostringstream os;
+    os << in.rdbuf();
+    const Config on_disk = parse_config(os.str(), toml.string());
+    if (!(on_disk == p.config))
+      throw SweepError(toml.string() + ": this run's configuration is not point " + std::to_string(p.index) + " (" +
+                       p.name + ") of the sweep; the directory belongs to another design: choose a new --out");
+  }
+  st.state = PointState::Partial;
+  const fs::path journal = run_dir / "journal.jsonl";
+  if (!fs::exists(journal, ec)) return st;
+  bool failed_last = false;
+  for (const ckpt::Event& e : ckpt::read_journal(journal).events) {
+    if (e.type == "cycle_completed" || e.type == "checkpoint_adopted") ++st.cycles;
+    if (e.type == "run_finished") {
+      st.state = PointState::Finished;
+      if (const auto* r = e.find("reason"))
+        if (const auto* s = std::get_if<std::string>(r)) st.finish_reason = *s;
+    }
+    if (e.type == "run_failed") failed_last = true;
+    if (e.type == "run_resumed" || e.type == "cycle_completed") failed_last = false;
+  }
+  if (st.state != PointState::Finished && failed_last) st.state = PointState::Failed;
+  return st;
+}
+
+PointResult run_point(const Design&, const Point& p, const fs::path& dir, const ExecOptions& opt) {
+  PointResult r;
+  const auto t0 = std::chrono::steady_clock::now();
+  const fs::path run = point_dir(dir, p);
+  try {
+    const PointStatus before = point_status(run, p);
+    r.before = before.state;
+    if (before.state == PointState::Finished) {
+      r.after = before;
+      return r;
+    }
+    RunOptions ro;
+    ro.threads = opt.threads;
+    ro.progress = opt.verbose;
+    r.computed = true;
+    if (before.state == PointState::Absent) {
+      if (fs::exists(run)) fs::remove_all(run);  // empty, or only an empty checkpoints/
+      fs::create_directories(run.parent_path());
+      r.code = run_new(p.config, run, ro);
+    } else {
+      r.code = resume_run(run, ro);
+    }
+    r.after = point_status(run, p);
+    if (r.code != 0) r.message = "the run failed (journal: " + (run / "journal.jsonl").string() + ")";
+  } catch (const ConfigError& e) {
+    r.code = 2, r.message = e.what();
+  } catch (const PackingError& e) {
+    r.code = 2, r.message = e.what();
+  } catch (const UsageError& e) {
+    r.code = 2, r.message = e.what();
+  } catch (const SweepError& e) {
+    r.code = 2, r.message = e.what();
+  } catch (const ckpt::CheckpointError& e) {
+    r.code = 2, r.message = e.what();
+  } catch (const std::exception& e) {
+    r.code = 1, r.message = e.what();
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace gs::sweep

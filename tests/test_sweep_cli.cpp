@@ -1,0 +1,190 @@
+// granular-sweep as a user meets it: --help, bad sweep files (exit 2, nothing written), a
+// sweep killed mid-way and rerun (nothing computed twice, the same digests as a sweep that
+// never stopped), the Slurm-array mode, and the MPI mode on 2 ranks when the build has MPI.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+
+#include "checkpoints/checkpoint.hpp"
+#include "checkpoints/journal.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code;
+  bool killed;
+  std::string output;
+};
+
+Result shell(const std::string& cmd) {
+  Result r{-1, false, {}};
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  while (std::fgets(buf.data(), buf.size(), p)) r.output += buf.data();
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  // popen runs sh -c: a child killed by SIGKILL shows as exit 128 + 9.
+  r.killed = WIFEXITED(status) && WEXITSTATUS(status) == 137;
+  return r;
+}
+
+std::string sweep_bin() { return std::string(GS_BINARY_DIR) + "/sweep/granular-sweep"; }
+Result sweep(const std::string& args, const std::string& env = "") { return shell(env + " " + sweep_bin() + " " + args); }
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("gs-sweep-cli-" + name + "-" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// Two points of 60 grains, 3 cycles each: about a second per point.
+fs::path tiny_design(const fs::path& dir) {
+  const fs::path f = dir / "tiny.toml";
+  std::ofstream(f) << "[sweep]\nname = \"tiny\"\n[sweep.parameters]\n\"packing.polydispersity\" = [0.3, 0.5]\n"
+                      "[packing]\ngrains = 60\nwidth = 15.0\nheight = 30.0\n"
+                      "[compaction]\nwall_speed = 10.0\nrelax_max_time = 0.003\n"
+                      "[loading]\ninertial_number = 1e-2\nsamples_per_branch = 20\nmax_cycles = 3\nmin_cycles = 3\n";
+  return f;
+}
+
+// run name -> cycle -> state digest
+std::map<std::string, std::map<std::int64_t, std::string>> digests(const fs::path& sweep_dir) {
+  std::map<std::string, std::map<std::int64_t, std::string>> out;
+  for (const auto& run : fs::directory_iterator(sweep_dir / "runs"))
+    for (const auto& e : fs::directory_iterator(run.path() / "checkpoints")) {
+      if (e.path().extension() != ".h5") continue;
+      const auto c = gs::ckpt::read(e.path());
+      out[run.path().filename().string()][std::get<std::int64_t>(c.root.at("cycle"))] =
+          std::get<std::string>(c.root.at("state_digest"));
+    }
+  return out;
+}
+
+std::map<std::string, int> event_counts(const fs::path& run) {
+  std::map<std::string, int> n;
+  for (const auto& e : gs::ckpt::read_journal(run / "journal.jsonl").events) ++n[e.type];
+  return n;
+}
+
+}  // namespace
+
+TEST(SweepCli, HelpAndList) {
+  const Result h = sweep("--help");
+  EXPECT_EQ(h.code, 0);
+  EXPECT_NE(h.output.find("--task-index"), std::string::npos) << h.output;
+  const fs::path d = scratch("list");
+  const Result l = sweep(tiny_design(d).string() + " --list");
+  EXPECT_EQ(l.code, 0);
+  EXPECT_EQ(l.output, "2\n");
+  fs::remove_all(d);
+}
+
+TEST(SweepCli, BadSweepFileExitsTwoNamingFileAndKeyAndWritesNothing) {
+  const fs::path d = scratch("bad");
+  std::ofstream(d / "bad.toml") << "[sweep]\npackings = 2\n[sweep.parameters]\n\"contact.friction\" = [0.3, -1.0]\n";
+  const Result r = sweep((d / "bad.toml").string() + " --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("bad.toml"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("contact.friction"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "out"));
+  fs::remove_all(d);
+}
+
+TEST(SweepCli, KilledSweepResumesWithoutRecomputingAndEndsBitIdentical) {
+  const fs::path d = scratch("resume");
+  const fs::path design = tiny_design(d);
+  const Result whole = sweep(design.string() + " --out " + (d / "whole").string());
+  ASSERT_EQ(whole.code, 0) << whole.output;
+  // Point 0 writes checkpoints 0..3; the 6th checkpoint of the process is point 1's cycle 1:
+  // killed after it is on disk and before its journal event.
+  const Result killed = sweep(design.string() + " --out " + (d / "cut").string(), "GS_FAULT=checkpoint.renamed:6");
+  ASSERT_TRUE(killed.killed) << killed.code << killed.output;
+  const Result again = sweep(design.string() + " --out " + (d / "cut").string());
+  ASSERT_EQ(again.code, 0) << again.output;
+  EXPECT_NE(again.output.find("already finished, skipped"), std::string::npos) << again.output;
+  EXPECT_EQ(digests(d / "whole"), digests(d / "cut"));
+  // Point 0 was finished before the kill: its journal has no resume. Point 1 resumed once, and
+  // every cycle is in its journal once (the lost event adopted, nothing computed twice).
+  const auto first = event_counts(d / "cut" / "runs" / "delta0.3_seed1");
+  EXPECT_EQ(first.count("run_resumed"), 0u);
+  EXPECT_EQ(first.at("cycle_completed"), 3);
+  const auto second = event_counts(d / "cut" / "runs" / "delta0.5_seed1");
+  EXPECT_EQ(second.at("run_resumed"), 1);
+  EXPECT_EQ(second.at("cycle_completed") + second.at("checkpoint_adopted"), 3);
+  EXPECT_EQ(second.at("run_finished"), 1);
+  // A third run changes nothing.
+  const Result third = sweep(design.string() + " --out " + (d / "cut").string());
+  EXPECT_EQ(third.code, 0);
+  EXPECT_EQ(event_counts(d / "cut" / "runs" / "delta0.5_seed1"), second);
+  fs::remove_all(d);
+}
+
+TEST(SweepCli, SlurmArrayTaskRunsOnePoint) {
+  const fs::path d = scratch("slurm");
+  const fs::path design = tiny_design(d);
+  const Result a = sweep(design.string() + " --out " + (d / "s").string(), "SLURM_ARRAY_TASK_ID=1");
+  ASSERT_EQ(a.code, 0) << a.output;
+  EXPECT_TRUE(fs::exists(d / "s" / "runs" / "delta0.5_seed1" / "journal.jsonl"));
+  EXPECT_FALSE(fs::exists(d / "s" / "runs" / "delta0.3_seed1"));
+  const Result b = sweep(design.string() + " --out " + (d / "s").string() + " --task-index 0");
+  ASSERT_EQ(b.code, 0) << b.output;
+  EXPECT_TRUE(fs::exists(d / "s" / "runs" / "delta0.3_seed1" / "journal.jsonl"));
+  EXPECT_TRUE(fs::exists(d / "s" / "sweep.json"));
+  const Result c = sweep(design.string() + " --out " + (d / "s").string() + " --task-index 2");
+  EXPECT_EQ(c.code, 2);
+  EXPECT_NE(c.output.find("has 2 points"), std::string::npos) << c.output;
+  const Result st = sweep(design.string() + " --out " + (d / "s").string() + " --status");
+  EXPECT_EQ(st.code, 0);
+  EXPECT_NE(st.output.find("finished"), std::string::npos) << st.output;
+  fs::remove_all(d);
+}
+
+#ifdef GS_MPIEXEC
+TEST(SweepCli, MpiTwoRanksRunsEveryPointLikeThePlainMode) {
+  const fs::path d = scratch("mpi");
+  const fs::path design = tiny_design(d);
+  const Result plain = sweep(design.string() + " --out " + (d / "plain").string());
+  ASSERT_EQ(plain.code, 0) << plain.output;
+  // Root (CI, containers) needs Open MPI's explicit consent.
+  const Result mpi = shell("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 " +
+                           std::string(GS_MPIEXEC) + " -n 2 --oversubscribe " + sweep_bin() + " " + design.string() +
+                           " --out " + (d / "mpi").string());
+  ASSERT_EQ(mpi.code, 0) << mpi.output;
+  EXPECT_NE(mpi.output.find("MPI: 1 workers"), std::string::npos) << mpi.output;
+  EXPECT_NE(mpi.output.find("(rank 1)"), std::string::npos) << mpi.output;
+  EXPECT_EQ(digests(d / "plain"), digests(d / "mpi"));
+  fs::remove_all(d);
+}
+#endif
+
+TEST(SweepCli, AnalyzeSweepAggregatesAndReusesEachRunsAnalysis) {
+  const fs::path d = scratch("analyze");
+  const fs::path design = tiny_design(d);
+  ASSERT_EQ(sweep(design.string() + " --out " + (d / "s").string()).code, 0);
+  const std::string analyze = std::string(GS_BINARY_DIR) + "/analyzer/granular-analyze --sweep " + (d / "s").string() +
+                              " --no-figures";
+  const Result first = shell(analyze);
+  ASSERT_EQ(first.code, 0) << first.output;
+  EXPECT_NE(first.output.find("2 runs analysed (2 computed, 0 reused"), std::string::npos) << first.output;
+  EXPECT_TRUE(fs::exists(d / "s" / "analysis" / "ensemble" / "points.csv"));
+  EXPECT_TRUE(fs::exists(d / "s" / "runs" / "delta0.3_seed1" / "analysis" / "results.h5"));
+  const Result second = shell(analyze);
+  ASSERT_EQ(second.code, 0) << second.output;
+  EXPECT_NE(second.output.find("(0 computed, 2 reused"), std::string::npos) << second.output;
+  // Not a sweep directory: exit 2 naming it.
+  const Result bad = shell(std::string(GS_BINARY_DIR) + "/analyzer/granular-analyze --sweep " + (d / "none").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find((d / "none").string()), std::string::npos) << bad.output;
+  fs::remove_all(d);
+}
