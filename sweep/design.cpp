@@ -4,6 +4,7 @@
 #include <xxhash.h>
 
 #include <algorithm>
+#include <memory>
 #include <cinttypes>
 #include <cstdio>
 #include <fstream>
@@ -285,7 +286,9 @@ Design parse_design(const std::string& text, const fs::path& file) {
   if (combos * d.seeds.size() > 1000000) throw SweepError(fname + ": the design has more than 10^6 points");
   const std::uint64_t max_seed = *std::max_element(d.seeds.begin(), d.seeds.end());
   const int seed_width = static_cast<int>(std::to_string(max_seed).size());
-  XXH3_state_t* h = XXH3_createState();
+  // Owned, so that a point whose configuration is refused (an exception below) frees it.
+  const std::unique_ptr<XXH3_state_t, decltype(&XXH3_freeState)> state(XXH3_createState(), &XXH3_freeState);
+  XXH3_state_t* h = state.get();
   XXH3_128bits_reset(h);
   for (const std::uint64_t seed : d.seeds)
     for (std::size_t c = 0; c < combos; ++c) {
@@ -319,7 +322,6 @@ Design parse_design(const std::string& text, const fs::path& file) {
       d.points.push_back(std::move(p));
     }
   d.digest = hex128(XXH3_128bits_digest(h));
-  XXH3_freeState(h);
   return d;
 }
 
