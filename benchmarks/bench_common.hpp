@@ -54,8 +54,8 @@ inline std::size_t bytes_held(const System& s) {
   for (const auto* v : {&g.x, &g.y, &g.vx, &g.vy, &g.omega, &g.radius, &g.mass, &g.inertia, &g.fx, &g.fy,
                         &g.torque, &g.wall_spring_bottom, &g.wall_spring_top, &s.wall.fn_bottom, &s.wall.ft_bottom,
                         &s.wall.overlap_bottom, &s.wall.fn_top, &s.wall.ft_top, &s.wall.overlap_top, &s.x_ref,
-                        &s.y_ref, &s.r_omega, &s.pairs.spring, &s.pairs.crit, &s.pairs.rsum, &s.pairs.fn, &s.pairs.ft, &s.pairs.nx,
-                        &s.pairs.ny, &s.pairs.overlap})
+                        &s.y_ref, &s.r_omega, &s.pairs.spring, &s.pairs.crit, &s.pairs.rsum, &s.pairs.fn, &s.pairs.ft,
+                        &s.pairs.overlap})
     b += bytes(*v);
   for (const auto* v : {&s.pairs.i, &s.pairs.j, &s.plan.pair_start, &s.plan.cross_start, &s.plan.cross,
                         &s.plan.wall_grains, &s.plan.wall_start})

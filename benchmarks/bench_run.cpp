@@ -64,11 +64,12 @@ gs::Stress pair_stress(const gs::System& s) {
   gs::Stress out;
   for (std::size_t p = 0; p < pl.size(); ++p) {
     if (pl.overlap[p] <= 0.0) continue;
-    const double d = s.grains.radius[pl.i[p]] + s.grains.radius[pl.j[p]] - pl.overlap[p];
-    out.xx += gs::pair_fx(pl, p) * d * pl.nx[p];
-    out.yy += gs::pair_fy(pl, p) * d * pl.ny[p];
-    out.xy += gs::pair_fx(pl, p) * d * pl.ny[p];
-    out.yx += gs::pair_fy(pl, p) * d * pl.nx[p];
+    const gs::PairNormal n = gs::pair_normal(s, p);
+    const double fx = gs::pair_fx(pl.fn[p], pl.ft[p], n), fy = gs::pair_fy(pl.fn[p], pl.ft[p], n);
+    out.xx += fx * n.d * n.nx;
+    out.yy += fy * n.d * n.ny;
+    out.xy += fx * n.d * n.ny;
+    out.yx += fy * n.d * n.nx;
   }
   const double area = s.walls.width * s.walls.gap();
   out.xx /= area, out.yy /= area, out.xy /= area, out.yx /= area;

@@ -29,12 +29,6 @@ namespace gs {
 
 namespace {
 
-inline double minimum_image(double dx, double width) {
-  if (dx > 0.5 * width) return dx - width;
-  if (dx < -0.5 * width) return dx + width;
-  return dx;
-}
-
 enum class Springs { Increment, Held };
 
 // A grain against a flat wall moving with velocity (0, vw). n = (0, side): +1 for the bottom
@@ -125,22 +119,17 @@ GS_KERNEL void pair_chunk(const std::int32_t* __restrict I, const std::int32_t* 
                           const double* __restrict X, const double* __restrict Y, const double* __restrict VX,
                           const double* __restrict VY, const double* __restrict RW, const double* __restrict RSUM,
                           const double* __restrict CRIT, double* __restrict SPRING, double* __restrict FN,
-                          double* __restrict FT, double* __restrict NX, double* __restrict NY,
-                          double* __restrict OV, const PairLaw k, std::size_t p0, std::size_t p1,
+                          double* __restrict FT, double* __restrict OV, const PairLaw k, std::size_t p0, std::size_t p1,
                           double* __restrict bfx, double* __restrict bfy, double* __restrict bft) {
-  const double W = k.width, hw = 0.5 * k.width;
+  const double W = k.width;
   const double kn = k.kn, kt = k.kt, mu = k.mu, dt = k.dt;
   const double gn0 = k.gamma_n0, gt0 = k.gamma_t0, tfrac = k.tfrac;
   const std::size_t len = p1 - p0;
   for (std::size_t q = 0; q < len; ++q) {
     const std::size_t p = p0 + q;
     const std::int32_t a = I[p], b = J[p];
-    double dx = X[a] - X[b];
-    dx = dx > hw ? dx - W : dx;  // periodic minimum image
-    dx = dx < -hw ? dx + W : dx;
-    const double dy = Y[a] - Y[b];
-    const double d = std::sqrt(dx * dx + dy * dy);
-    const double nx = dx / d, ny = dy / d;  // from j to i; t = (-ny, nx)
+    const PairNormal n = unit_normal(periodic_dx(X[a] - X[b], W), Y[a] - Y[b]);
+    const double d = n.d, nx = n.nx, ny = n.ny;  // from j to i; t = (-ny, nx)
     // Relative velocity of the contact points: v_i - v_j - (r_i w_i + r_j w_j) t.
     const double spin = RW[a] + RW[b];  // r_a w_a + r_b w_b
     const double rvx = VX[a] - VX[b] - spin * -ny;
@@ -167,8 +156,6 @@ GS_KERNEL void pair_chunk(const std::int32_t* __restrict I, const std::int32_t* 
     SPRING[p] = s;
     FN[p] = fn;
     FT[p] = ft;
-    NX[p] = nx;
-    NY[p] = ny;
     OV[p] = ov;
     // pair_fx / pair_fy (system.hpp): the same expressions.
     bfx[q] = fn * nx + ft * -ny;
@@ -186,19 +173,16 @@ void pair_chunk_hertz(System& s, const HertzMindlinLaw& law, std::size_t p0, std
   for (std::size_t p = p0; p < p1; ++p) {
     const std::size_t q = p - p0;
     const std::int32_t a = pl.i[p], b = pl.j[p];
-    const double dx = minimum_image(g.x[a] - g.x[b], s.walls.width);
-    const double dy = g.y[a] - g.y[b];
-    const double d2 = dx * dx + dy * dy;
+    const PairNormal n = pair_normal(s, p);
+    const double d = n.d, nx = n.nx, ny = n.ny;  // from j to i
     const double rsum = g.radius[a] + g.radius[b];
-    if (d2 >= rsum * rsum) {
+    if (!(d < rsum)) {
       pl.spring[p] = 0.0;
       pl.fn[p] = pl.ft[p] = 0.0;
-      pl.overlap[p] = rsum - std::sqrt(d2);
+      pl.overlap[p] = rsum - d;
       bfx[q] = bfy[q] = bft[q] = 0.0;
       continue;
     }
-    const double d = std::sqrt(d2);
-    const double nx = dx / d, ny = dy / d;  // from j to i
     const double tx = -ny, ty = nx;
     const double spin = g.radius[a] * g.omega[a] + g.radius[b] * g.omega[b];
     const double rvx = g.vx[a] - g.vx[b] - spin * tx;
@@ -209,8 +193,6 @@ void pair_chunk_hertz(System& s, const HertzMindlinLaw& law, std::size_t p0, std
     const ContactForce f = hertz_mindlin_step(k, law, bodies, s.model.dt, pl.spring[p]);
     pl.fn[p] = f.fn;
     pl.ft[p] = f.ft;
-    pl.nx[p] = nx;
-    pl.ny[p] = ny;
     pl.overlap[p] = k.overlap;
     bfx[q] = f.fn * nx + f.ft * tx;
     bfy[q] = f.fn * ny + f.ft * ty;
@@ -253,32 +235,28 @@ void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t 
     PairList& pl = s.pairs;
     if constexpr (std::is_same_v<Law, LinearLaw>) {
       pair_chunk(I, J, g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), s.r_omega.data(), pl.rsum.data(), pl.crit.data(),
-                 pl.spring.data(), pl.fn.data(), pl.ft.data(), pl.nx.data(), pl.ny.data(), pl.overlap.data(),
+                 pl.spring.data(), pl.fn.data(), pl.ft.data(), pl.overlap.data(),
                  pair_law, p0, p1, bfx, bfy, bft);
     } else {
       pair_chunk_hertz(s, law, p0, p1, bfx, bfy, bft);
     }
-    // The list is sorted by i: grain i's sum stays in registers over its run of pairs (the
-    // same additions in the same order as one at a time through memory, without the chain of
-    // store-to-load forwarding); each j is distinct within a run.
-    for (std::size_t p = p0; p < p1;) {
-      const std::int32_t a = I[p];
-      double ax = fx[a], ay = fy[a], at = tq[a];
-      const double ra = r[a];
-      for (; p < p1 && I[p] == a; ++p) {
-        const std::int32_t b = J[p];
-        if (b >= end) continue;  // shared with a later tile: phase B
-        const std::size_t q = p - p0;
-        ax += bfx[q];
-        ay += bfy[q];
-        at -= ra * bft[q];  // torque -r ft on both grains of the pair
-        fx[b] -= bfx[q];
-        fy[b] -= bfy[q];
-        tq[b] -= r[b] * bft[q];
-      }
-      fx[a] = ax;
-      fy[a] = ay;
-      tq[a] = at;
+    // Both grains of each pair inside the tile, in list order, through memory: a fixed trip
+    // count and no branch (the partners per grain vary, and a loop over each grain's run of
+    // pairs mispredicts its exit about once per grain). A pair shared with a later tile adds
+    // +-0.0 here (x + 0.0 == x: no bit changes) and its real sums in phase B; its j side is
+    // redirected to grain i, which the same -0.0 leaves unchanged.
+    for (std::size_t p = p0; p < p1; ++p) {
+      const std::int32_t a = I[p], bj = J[p];
+      const bool inside = bj < end;
+      const std::int32_t b = inside ? bj : a;
+      const std::size_t q = p - p0;
+      const double px = inside ? bfx[q] : 0.0, py = inside ? bfy[q] : 0.0, pt = inside ? bft[q] : 0.0;
+      fx[a] += px;
+      fy[a] += py;
+      tq[a] -= r[a] * pt;  // torque -r ft on both grains of the pair
+      fx[b] -= px;
+      fy[b] -= py;
+      tq[b] -= r[b] * pt;
     }
   }
 }
@@ -296,12 +274,15 @@ void tile_finish(System& s, const Law& law, std::size_t t, bool kick) {
     const std::int32_t e = plan.cross[static_cast<std::size_t>(q)];
     const auto p = static_cast<std::size_t>(e >> 1);
     const auto k = static_cast<std::size_t>((e & 1) ? pl.j[p] : pl.i[p]);
+    // The force of phase A's kernel: the normal again from the positions (same bits).
+    const PairNormal n = pair_normal(s, p);
+    const double fx = pair_fx(pl.fn[p], pl.ft[p], n), fy = pair_fy(pl.fn[p], pl.ft[p], n);
     if (e & 1) {  // this grain is j: opposite force
-      g.fx[k] -= pair_fx(pl, p);
-      g.fy[k] -= pair_fy(pl, p);
+      g.fx[k] -= fx;
+      g.fy[k] -= fy;
     } else {
-      g.fx[k] += pair_fx(pl, p);
-      g.fy[k] += pair_fy(pl, p);
+      g.fx[k] += fx;
+      g.fy[k] += fy;
     }
     g.torque[k] -= g.radius[k] * pl.ft[p];
   }
@@ -346,20 +327,17 @@ inline void pair_force_held(System& s, std::size_t p, const LinearLaw& law, Spri
   const Grains& g = s.grains;
   PairList& pl = s.pairs;
   const std::int32_t a = pl.i[p], b = pl.j[p];
-  const double dx = minimum_image(g.x[a] - g.x[b], s.walls.width);
-  const double dy = g.y[a] - g.y[b];
-  const double d2 = dx * dx + dy * dy;
+  const PairNormal n = pair_normal(s, p);
+  const double d = n.d, nx = n.nx, ny = n.ny;  // from j to i
   const double rsum = g.radius[a] + g.radius[b];
-  if (d2 >= rsum * rsum) {  // apart: no force, history erased
+  if (!(d < rsum)) {  // apart: no force, history erased
     pl.spring[p] = 0.0;
     pl.fn[p] = pl.ft[p] = 0.0;
-    pl.overlap[p] = rsum - std::sqrt(d2);
+    pl.overlap[p] = rsum - d;
     r->pair[p] = 0.0;
     r->pair_mode[p] = static_cast<std::uint8_t>(SpringMode::Stick);
     return;
   }
-  const double d = std::sqrt(d2);
-  const double nx = dx / d, ny = dy / d;  // from j to i
   const double tx = -ny, ty = nx;
   // Relative velocity of the contact points: v_i - v_j - (r_i w_i + r_j w_j) t.
   const double spin = g.radius[a] * g.omega[a] + g.radius[b] * g.omega[b];
@@ -372,8 +350,6 @@ inline void pair_force_held(System& s, std::size_t p, const LinearLaw& law, Spri
   r->pair_mode[p] = static_cast<std::uint8_t>(spring_mode(f, law, pl.spring[p]));
   pl.fn[p] = f.fn;
   pl.ft[p] = f.ft;
-  pl.nx[p] = nx;
-  pl.ny[p] = ny;
   pl.overlap[p] = k.overlap;
 }
 
@@ -400,7 +376,8 @@ void forces_held(System& s, SpringRates* rates) {
   for (std::size_t p = 0; p < m; ++p) {
     if (!(pl.overlap[p] > 0.0)) continue;  // apart: adds nothing
     const std::int32_t a = pl.i[p], b = pl.j[p];
-    const double fx = pair_fx(pl, p), fy = pair_fy(pl, p);
+    const PairNormal nv = pair_normal(s, p);
+    const double fx = pair_fx(pl.fn[p], pl.ft[p], nv), fy = pair_fy(pl.fn[p], pl.ft[p], nv);
     g.fx[a] += fx;
     g.fy[a] += fy;
     g.torque[a] -= g.radius[a] * pl.ft[p];
@@ -458,8 +435,9 @@ void forces_held(System& s, SpringRates* rates) {
     double fn_rate = 0.0;
     if (pl.fn[p] > 0.0) {
       const std::int32_t a = pl.i[p], b = pl.j[p];
-      const double nx = pl.nx[p], ny = pl.ny[p], tx = -ny, ty = nx;
-      const double d = g.radius[a] + g.radius[b] - pl.overlap[p];
+      const PairNormal nv = pair_normal(s, p);
+      const double nx = nv.nx, ny = nv.ny, tx = -ny, ty = nx;
+      const double d = nv.d;
       const double dvx = g.vx[a] - g.vx[b], dvy = g.vy[a] - g.vy[b];
       const double dax = g.fx[a] / g.mass[a] - g.fx[b] / g.mass[b];
       const double day = g.fy[a] / g.mass[a] - g.fy[b] / g.mass[b];

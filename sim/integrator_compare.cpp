@@ -101,7 +101,7 @@ Deviation deviation(const System& a, const System& b) {
   // Grain pairs by (i, j): the force vector on i; a pair missing from one side has no force.
   std::map<std::pair<std::int32_t, std::int32_t>, std::pair<double, double>> fa;
   for (std::size_t p = 0; p < a.pairs.size(); ++p)
-    if (a.pairs.overlap[p] > 0.0) fa[{a.pairs.i[p], a.pairs.j[p]}] = {pair_fx(a.pairs, p), pair_fy(a.pairs, p)};
+    if (a.pairs.overlap[p] > 0.0) fa[{a.pairs.i[p], a.pairs.j[p]}] = {pair_fx(a, p), pair_fy(a, p)};
   for (std::size_t p = 0; p < b.pairs.size(); ++p) {
     if (b.pairs.overlap[p] <= 0.0) continue;
     auto it = fa.find({b.pairs.i[p], b.pairs.j[p]});
@@ -110,7 +110,7 @@ Deviation deviation(const System& a, const System& b) {
       std::tie(fx, fy) = it->second;
       fa.erase(it);
     }
-    d.contact_force = std::max(d.contact_force, std::hypot(fx - pair_fx(b.pairs, p), fy - pair_fy(b.pairs, p)));
+    d.contact_force = std::max(d.contact_force, std::hypot(fx - pair_fx(b, p), fy - pair_fy(b, p)));
   }
   for (const auto& [key, f] : fa) d.contact_force = std::max(d.contact_force, std::hypot(f.first, f.second));
   return d;
@@ -205,7 +205,7 @@ Comparison compare_integrators(const CompareStart& start, const CompareOptions& 
     if (ref.pairs.overlap[p] > 0.0) {
       overlap_sum += ref.pairs.overlap[p];
       ++in_contact;
-      c.max_contact_force = std::max(c.max_contact_force, std::hypot(pair_fx(ref.pairs, p), pair_fy(ref.pairs, p)));
+      c.max_contact_force = std::max(c.max_contact_force, std::hypot(pair_fx(ref, p), pair_fy(ref, p)));
     }
   for (std::size_t k = 0; k < ref.grains.size(); ++k) {
     c.max_speed = std::max(c.max_speed, std::hypot(ref.grains.vx[k], ref.grains.vy[k]));

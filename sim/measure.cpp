@@ -13,9 +13,9 @@ Stress contact_stress(const System& s) {
   double xx = 0, yy = 0, xy = 0, yx = 0;
   for (std::size_t p = 0; p < pl.size(); ++p) {
     if (pl.overlap[p] <= 0.0) continue;
-    const double d = g.radius[pl.i[p]] + g.radius[pl.j[p]] - pl.overlap[p];  // |l|
-    const double lx = d * pl.nx[p], ly = d * pl.ny[p];
-    const double fx = pair_fx(pl, p), fy = pair_fy(pl, p);
+    const PairNormal n = pair_normal(s, p);  // branch vector l = d n from j to i
+    const double lx = n.d * n.nx, ly = n.d * n.ny;
+    const double fx = pair_fx(pl.fn[p], pl.ft[p], n), fy = pair_fy(pl.fn[p], pl.ft[p], n);
     xx += fx * lx;
     yy += fy * ly;
     xy += fx * ly;

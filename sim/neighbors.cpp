@@ -105,7 +105,7 @@ void build_neighbors(System& s) {
   // contact force over. Every pair in contact is in both lists (no grain moved more than
   // skin/2), so nothing in force is lost; pairs apart start from zero, as on a restore.
   const std::size_t m = next.size();
-  for (auto* v : {&next.spring, &next.fn, &next.ft, &next.nx, &next.ny, &next.overlap}) v->assign(m, 0.0);
+  for (auto* v : {&next.spring, &next.fn, &next.ft, &next.overlap}) v->assign(m, 0.0);
   const PairList& old = s.pairs;
   for (std::size_t p = 0, q = 0; p < m && q < old.size();) {
     if (old.i[q] < next.i[p] || (old.i[q] == next.i[p] && old.j[q] < next.j[p])) {
@@ -115,8 +115,6 @@ void build_neighbors(System& s) {
         next.spring[p] = old.spring[q];
         next.fn[p] = old.fn[q];
         next.ft[p] = old.ft[q];
-        next.nx[p] = old.nx[q];
-        next.ny[p] = old.ny[q];
         next.overlap[p] = old.overlap[q];
       }
       ++p;
@@ -229,16 +227,14 @@ bool walls_moved(const System& s) {
 
 void set_history(System& s, const ContactHistory& h) {
   PairList& pl = s.pairs;
-  for (auto* v : {&pl.spring, &pl.fn, &pl.ft, &pl.nx, &pl.ny, &pl.overlap}) std::fill(v->begin(), v->end(), 0.0);
+  for (auto* v : {&pl.spring, &pl.fn, &pl.ft, &pl.overlap}) std::fill(v->begin(), v->end(), 0.0);
   std::size_t q = 0;
   for (std::size_t p = 0; p < pl.size() && q < h.i.size(); ++p) {
     if (h.i[q] != pl.i[p] || h.j[q] != pl.j[p]) continue;
     pl.spring[p] = h.spring[q];
     pl.fn[p] = h.fn[q];
     pl.ft[p] = h.ft[q];
-    pl.nx[p] = h.nx[q];
-    pl.ny[p] = h.ny[q];
-    pl.overlap[p] = h.overlap[q];
+    pl.overlap[p] = h.overlap[q];  // h.nx, h.ny follow from the positions (pair_normal)
     ++q;
   }
   if (q != h.i.size())
@@ -257,8 +253,9 @@ ContactHistory contact_history(const System& s) {
       h.fn.push_back(pl.fn[p]);
       h.ft.push_back(pl.ft[p]);
       h.overlap.push_back(pl.overlap[p]);
-      h.nx.push_back(pl.nx[p]);
-      h.ny.push_back(pl.ny[p]);
+      const PairNormal n = pair_normal(s, p);
+      h.nx.push_back(n.nx);
+      h.ny.push_back(n.ny);
     }
   }
   return h;

@@ -383,16 +383,16 @@ void Protocol::capture_peak(const System& s) {
   std::vector<double> fn, ft, ov, bx, by, nx, ny;
   for (std::size_t q = 0; q < pl.size(); ++q) {
     if (pl.overlap[q] <= 0.0) continue;
-    const double d = g.radius[pl.i[q]] + g.radius[pl.j[q]] - pl.overlap[q];
+    const PairNormal n = pair_normal(s, q);
     ci.push_back(pl.i[q]);
     cj.push_back(pl.j[q]);
     fn.push_back(pl.fn[q]);
     ft.push_back(pl.ft[q]);
     ov.push_back(pl.overlap[q]);
-    bx.push_back(d * pl.nx[q]);
-    by.push_back(d * pl.ny[q]);
-    nx.push_back(pl.nx[q]);
-    ny.push_back(pl.ny[q]);
+    bx.push_back(n.d * n.nx);
+    by.push_back(n.d * n.ny);
+    nx.push_back(n.nx);
+    ny.push_back(n.ny);
   }
   ckpt::Group contacts;
   contacts.columns = {{"i", ci}, {"j", cj}, {"normal_force", fn}, {"tangential_force", ft}, {"overlap", ov},

@@ -2,6 +2,7 @@
 // The simulated system: model parameters, state, and the derived data of the step loop
 // (Verlet list with contact history, per-contact forces). The step reads as its phases:
 // half kick, drift, neighbours, contact forces, half kick (sim/system.cpp).
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -20,15 +21,35 @@ struct PairList {
   std::vector<double> rsum;               // r_i + r_j [m]
   // Written by compute_forces:
   std::vector<double> fn, ft;             // normal / tangential force on i [N/m]
-  std::vector<double> nx, ny;             // unit normal from j to i
   std::vector<double> overlap;            // xi [m] (<= 0: apart)
+  // The unit normal is not stored: it is a function of the positions, which do not change
+  // between a force evaluation and the end of the step; pair_geometry() recomputes it with the
+  // kernel's own expressions (16 bytes per pair less to write and to hold).
   std::size_t size() const { return i.size(); }
 };
 
-// The force of pair p on grain i [N/m] (on j: minus): fn n + ft t with t = (-n_y, n_x).
+// Periodic minimum image of a separation along x (width W): the pair kernel's expression.
+inline double periodic_dx(double dx, double W) {
+  const double hw = 0.5 * W;
+  dx = dx > hw ? dx - W : dx;
+  return dx < -hw ? dx + W : dx;
+}
+
+// Centre distance d and unit normal n = (dx, dy) / d from j to i, one division for both
+// components: the pair kernel's expressions, shared so every caller gets the same bits.
+struct PairNormal {
+  double d, nx, ny;
+};
+inline PairNormal unit_normal(double dx, double dy) {
+  const double d = std::sqrt(dx * dx + dy * dy);
+  const double inv = 1.0 / d;
+  return {d, dx * inv, dy * inv};
+}
+
+// The force of a pair on grain i [N/m] (on j: minus): fn n + ft t with t = (-n_y, n_x).
 // The step loop adds exactly these expressions.
-inline double pair_fx(const PairList& pl, std::size_t p) { return pl.fn[p] * pl.nx[p] + pl.ft[p] * -pl.ny[p]; }
-inline double pair_fy(const PairList& pl, std::size_t p) { return pl.fn[p] * pl.ny[p] + pl.ft[p] * pl.nx[p]; }
+inline double pair_fx(double fn, double ft, const PairNormal& n) { return fn * n.nx + ft * -n.ny; }
+inline double pair_fy(double fn, double ft, const PairNormal& n) { return fn * n.ny + ft * n.nx; }
 
 // Grain-wall contacts: at most one wall per grain; per-grain results of compute_forces.
 // Grains farther than the skin from both walls at the last rebuild hold zeros (no contact).
@@ -73,6 +94,16 @@ struct System {
   std::vector<double> r_omega;
   std::int64_t rebuilds = 0;
 };
+
+// Pair p's centre distance and unit normal at the current positions, bit for bit what the
+// last force evaluation used (positions do not change between it and the end of a step).
+inline PairNormal pair_normal(const System& s, std::size_t p) {
+  const auto a = s.pairs.i[p], b = s.pairs.j[p];
+  return unit_normal(periodic_dx(s.grains.x[a] - s.grains.x[b], s.walls.width), s.grains.y[a] - s.grains.y[b]);
+}
+// Pair p's force on grain i [N/m] at the current state.
+inline double pair_fx(const System& s, std::size_t p) { return pair_fx(s.pairs.fn[p], s.pairs.ft[p], pair_normal(s, p)); }
+inline double pair_fy(const System& s, std::size_t p) { return pair_fy(s.pairs.fn[p], s.pairs.ft[p], pair_normal(s, p)); }
 
 // Dashpots of pair p: gamma = gamma0 + 2 zeta sqrt(k_n m_eff) (model.hpp).
 inline double pair_gamma_n(const Model& m, const PairList& pl, std::size_t p) { return m.gamma_n0 + pl.crit[p]; }

@@ -19,11 +19,11 @@ struct Gas {
   std::int64_t collisions = 0;  // contacts that began (pairs and walls), counted on samples
 };
 
-Gas make_gas() {
+Gas make_gas(std::uint64_t seed = 777) {
   const double delta = 0.2, r_min = test::kRav * (1 - delta);
   const double dt = test::undamped_duration(test::kKn, 0.5 * test::disk_mass(r_min)) / 50.0;
   test::LoosePacking p = test::loose_packing(8, 8, 3.0 * test::kRav, delta, 12345);
-  Rng rng(777);
+  Rng rng(seed);
   for (test::Disk& d : p.disks) {
     d.vx = 20.0 * (2.0 * rng.uniform() - 1.0);
     d.vy = 20.0 * (2.0 * rng.uniform() - 1.0);
@@ -39,25 +39,26 @@ double x_momentum(const System& s) {
   return p;
 }
 
-TEST(Conservation, ElasticGasConservesEnergyWithoutDrift) {
-  // Velocity Verlet keeps a shadow energy: E oscillates by O((omega0 dt)^2) ~ (pi/50)^2 of the
-  // energy held in contacts, with no secular growth. Over 200k steps (~0.04 s, each disk travels
-  // ~ 0.4 m = 10 diameters and collides many times) the largest excursion stays below 5e-4
-  // relative and the mean of the last tenth equals that of the first tenth within 1e-5.
-  // (Measured: excursion 1.2e-4, drift -3.7e-7.)
-  Gas gas = make_gas();
-  System& s = gas.s;
+// Energy of one gas over 200k steps (~0.04 s: each disk travels ~0.4 m = 10 diameters and
+// collides many times), sampled every 100 steps: the largest relative excursion from E0 and
+// the drift (mean of the last tenth - mean of the first tenth) / E0.
+struct EnergyRecord {
+  double worst = 0, drift = 0;
+  std::int64_t started = 0;  // pair contacts seen starting (a lower bound of the collisions)
+};
+
+EnergyRecord energy_record(System& s, int steps) {
   const double e0 = total_energy(s);
-  const int steps = 200000, every = 100, samples = steps / every;
+  const int every = 100, samples = steps / every;
   std::vector<double> e(samples);
-  double worst = 0.0;
-  std::int64_t in_force_prev = 0, started = 0;
+  EnergyRecord r;
+  std::int64_t in_force_prev = 0;
   for (int q = 0; q < samples; ++q) {
     for (int k = 0; k < every; ++k) advance(s, s.walls.y_bottom, s.walls.y_top);
     e[q] = total_energy(s);
-    worst = std::fmax(worst, std::fabs(e[q] / e0 - 1.0));
+    r.worst = std::fmax(r.worst, std::fabs(e[q] / e0 - 1.0));
     const std::int64_t in_force = contacts_in_force(s);
-    if (in_force > in_force_prev) started += in_force - in_force_prev;
+    if (in_force > in_force_prev) r.started += in_force - in_force_prev;
     in_force_prev = in_force;
   }
   double first = 0.0, last = 0.0;
@@ -66,12 +67,64 @@ TEST(Conservation, ElasticGasConservesEnergyWithoutDrift) {
     first += e[q] / tenth;
     last += e[samples - tenth + q] / tenth;
   }
-  std::printf("energy: max rel. excursion %.3e, drift (last - first tenth) / E0 = %.3e, "
-              "pair contacts seen starting >= %lld\n",
-              worst, (last - first) / e0, static_cast<long long>(started));
-  EXPECT_GT(started, 100);  // the gas did collide
-  EXPECT_LT(worst, 5e-4);
-  EXPECT_NEAR(last / first, 1.0, 1e-5);
+  r.drift = (last - first) / e0;
+  return r;
+}
+
+TEST(Conservation, ElasticGasConservesEnergyWithoutDrift) {
+  // Velocity Verlet keeps a shadow energy: E oscillates by O((omega0 dt)^2) ~ (pi/50)^2 of the
+  // energy held in contacts, with no secular growth. But each collision's onset and end (the
+  // force's kink at xi = 0) leaves a small energy error of either sign, so over a few hundred
+  // collisions one gas's energy random-walks: measured over 8 gases (velocity seeds 777-784)
+  // the drift of single gases ranges over +-3e-4 of E0 whatever the rounding of the normal
+  // (a single seed is no test of drift: seed 777 gave -3.7e-7 with n = d/|d| by two
+  // divisions, 8e-5 with one reciprocal). Without secular growth the drifts scatter about 0:
+  // every gas stays within 5e-4 (excursion and drift) and the mean drift of the 8 lies within
+  // 3 standard errors of 0. A real secular drift fails both: the control below (forces at t
+  // reused for the second half kick, i.e. explicit Euler on velocities) gains energy at every
+  // collision, by orders of magnitude more.
+  std::vector<double> drifts;
+  for (std::uint64_t seed = 777; seed < 785; ++seed) {
+    Gas gas = make_gas(seed);
+    const EnergyRecord r = energy_record(gas.s, 200000);
+    std::printf("seed %llu: max rel. excursion %.3e, drift %.3e, contacts started >= %lld\n",
+                static_cast<unsigned long long>(seed), r.worst, r.drift, static_cast<long long>(r.started));
+    EXPECT_GT(r.started, 100);  // the gas did collide
+    EXPECT_LT(r.worst, 5e-4);
+    drifts.push_back(r.drift);
+  }
+  double mean = 0.0, var = 0.0;
+  for (double d : drifts) mean += d / static_cast<double>(drifts.size());
+  for (double d : drifts) var += (d - mean) * (d - mean) / static_cast<double>(drifts.size() - 1);
+  const double sem = std::sqrt(var / static_cast<double>(drifts.size()));
+  std::printf("mean drift %.3e +- %.3e (standard error)\n", mean, sem);
+  EXPECT_LT(std::fabs(mean), 3.0 * sem + 1e-6);
+}
+
+TEST(Conservation, ControlWithoutVerletsSecondKickDrifts) {
+  // The control of the test above: the same gas, but each step's second half kick uses the
+  // forces at t instead of t + dt (v_{n+1} = v_n + dt f(x_n) / m: explicit Euler on the
+  // velocities, not symplectic). In a linear spring of frequency omega0 that multiplies the
+  // energy by 1 + (omega0 dt)^2 per step while in contact; over a collision of ~50 steps,
+  // (1 + (pi/50)^2)^50 - 1 ~ 0.2 of the collision's energy. So the gas gains energy at every
+  // collision, orders of magnitude beyond the 5e-4 the Verlet test allows.
+  Gas gas = make_gas(777);
+  System& s = gas.s;
+  const double e0 = total_energy(s);
+  std::vector<double> fx, fy, tq;
+  for (int k = 0; k < 20000; ++k) {
+    fx = s.grains.fx, fy = s.grains.fy, tq = s.grains.torque;  // forces at t
+    if (kick_and_drift(s)) build_neighbors(s);
+    verlet_forces(s, false);  // forces at t + dt, for the next step's first half kick only
+    for (std::size_t i = 0; i < s.grains.size(); ++i) {
+      s.grains.vx[i] += 0.5 * s.model.dt * fx[i] / s.grains.mass[i];
+      s.grains.vy[i] += 0.5 * s.model.dt * fy[i] / s.grains.mass[i];
+      s.grains.omega[i] += 0.5 * s.model.dt * tq[i] / s.grains.inertia[i];
+    }
+  }
+  const double gain = total_energy(s) / e0 - 1.0;
+  std::printf("explicit-Euler control: energy gain after 20k steps %.3e\n", gain);
+  EXPECT_GT(gain, 1e-2);
 }
 
 TEST(Conservation, ElasticGasConservesXMomentumToRoundOff) {

@@ -121,8 +121,8 @@ TEST(ContactForces, PairForceIsFnAlongNormalFromJToIPlusFtAlongT) {
   const double tol = 1e-8 * fn;  // xi is recovered from positions of size 0.5 m: ~1e-10 relative
   EXPECT_NEAR(s.pairs.fn[0], fn, tol);
   EXPECT_NEAR(s.pairs.ft[0], ft, 1e-8 * std::fabs(ft));
-  EXPECT_NEAR(s.pairs.nx[0], nx, 1e-12);
-  EXPECT_NEAR(s.pairs.ny[0], ny, 1e-12);
+  EXPECT_NEAR(pair_normal(s, 0).nx, nx, 1e-12);
+  EXPECT_NEAR(pair_normal(s, 0).ny, ny, 1e-12);
   EXPECT_NEAR(s.grains.fx[0], fn * nx + ft * tx, tol);
   EXPECT_NEAR(s.grains.fy[0], fn * ny + ft * ty, tol);
   EXPECT_EQ(s.grains.fx[1], -s.grains.fx[0]);

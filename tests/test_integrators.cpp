@@ -60,7 +60,7 @@ void run(System& s, Integrator& integrator, std::int64_t steps, double vb = 0.0,
 // The largest contact force (pairs and walls) of s [N/m].
 double max_contact_force(const System& s) {
   double f = 0.0;
-  for (std::size_t p = 0; p < s.pairs.size(); ++p) f = std::max(f, std::hypot(pair_fx(s.pairs, p), pair_fy(s.pairs, p)));
+  for (std::size_t p = 0; p < s.pairs.size(); ++p) f = std::max(f, std::hypot(pair_fx(s, p), pair_fy(s, p)));
   for (std::size_t k = 0; k < s.grains.size(); ++k)
     f = std::max({f, std::hypot(s.wall.fn_bottom[k], s.wall.ft_bottom[k]), std::hypot(s.wall.fn_top[k], s.wall.ft_top[k])});
   return f;

@@ -71,9 +71,10 @@ double dt_of(const fs::path& run) {
 // Inertial steering. Between samples j-1 and j the walls move at the rate that holds the
 // target inertial number I at the pressure of sample j-1, P = (sigma_xx + sigma_yy) / 2,
 // floored at P_ref:  rate* = I sqrt(max(P, P_ref) / rho) / (2 Rav).  The interval (strain
-// emax / S) is a whole number n = ceil(emax / (S rate* dt)) of steps, so the achieved rate
-// emax / (S n dt) lies in (rate* n / (n + 1), rate*]: the achieved I sits within 1/n below the
-// target. Samples land exactly on the strain grid emax j / S.
+// emax / S) is a whole number n = ceil(x) of steps, x = emax / (S rate* dt), so the achieved
+// rate emax / (S n dt) = rate* x / n with n - 1 < x <= n lies in (rate* (n - 1) / n, rate*]:
+// the achieved I sits less than 1/n below the target. Samples land exactly on the strain grid
+// emax j / S.
 TEST(RateControl, InertialRateHoldsTheTargetAtEachSamplesPressureAndSamplesStayOnTheGrid) {
   const Config c = steered_config();
   const fs::path run = test::fresh_dir("steered");
@@ -97,7 +98,7 @@ TEST(RateControl, InertialRateHoldsTheTargetAtEachSamplesPressureAndSamplesStayO
     const double n = static_cast<double>(m.step[k] - m.step[k - 1]);
     EXPECT_DOUBLE_EQ(m.rate[k] * n * dt, emax / static_cast<double>(S)) << "sample " << k;
     EXPECT_LE(m.rate[k], target * (1 + 1e-12)) << "sample " << k;
-    EXPECT_GT(m.rate[k], target * n / (n + 1)) << "sample " << k;
+    EXPECT_GT(m.rate[k], target * (n - 1) / n) << "sample " << k;
     fastest = std::max(fastest, m.rate[k]);
     slowest = std::min(slowest, m.rate[k]);
   }
