@@ -114,9 +114,9 @@ int main(int argc, char** argv) {
   }
   gs::System s;
   try {
-    const gs::ckpt::Checkpoint c = gs::ckpt::read(checkpoint);
+    gs::ckpt::Checkpoint c = gs::ckpt::read(checkpoint);
     const gs::Config cfg = gs::parse_config(std::get<std::string>(c.root.at("config")), checkpoint + ":/config");
-    s = gs::restore(c, cfg, checkpoint).system;
+    s = gs::restore(std::move(c), cfg, checkpoint).system;
     s.mu = friction >= 0.0 ? friction : cfg.contact.friction;
     if (tile > 1) s = tiled(s, tile);
   } catch (const std::exception& e) {

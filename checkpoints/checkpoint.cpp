@@ -527,26 +527,46 @@ std::string seal_text(std::uintmax_t length, const std::string& hash) {
   return text;
 }
 
-std::string read_bytes(const fs::path& file, const Site& site) {
+// The file's seal block (its first kSealBytes, or fewer if it is shorter), and the length
+// and XXH3-128 of the bytes after it, streamed in blocks of 1 MiB: a checkpoint of a million
+// grains (~290 MB) is never held in memory whole just to check its seal.
+struct SealedBytes {
+  std::string head;
+  std::uintmax_t length = 0;  // bytes after the seal block
+  std::string hash;           // their XXH3-128 as hex
+};
+
+SealedBytes hash_after_seal(const fs::path& file, const Site& site) {
   std::ifstream in(file, std::ios::binary);
   if (!in) fail_errno(site, "cannot open");
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  SealedBytes out;
+  out.head.resize(kSealBytes);
+  in.read(out.head.data(), static_cast<std::streamsize>(kSealBytes));
+  out.head.resize(static_cast<std::size_t>(in.gcount()));
   if (in.bad()) fail_errno(site, "cannot read");
-  return bytes;
-}
-
-std::string hash_hex(const char* data, std::size_t n) {
-  const XXH128_hash_t h = XXH3_128bits(data, n);
+  const std::unique_ptr<XXH3_state_t, decltype(&XXH3_freeState)> state(XXH3_createState(), &XXH3_freeState);
+  if (!state || XXH3_128bits_reset(state.get()) != XXH_OK) throw std::bad_alloc();
+  std::vector<char> block(std::size_t{1} << 20);
+  while (in) {
+    in.read(block.data(), static_cast<std::streamsize>(block.size()));
+    const auto got = static_cast<std::size_t>(in.gcount());
+    if (got == 0) break;
+    XXH3_128bits_update(state.get(), block.data(), got);
+    out.length += got;
+  }
+  if (in.bad()) fail_errno(site, "cannot read");
+  const XXH128_hash_t h = XXH3_128bits_digest(state.get());
   char buf[33];
   std::snprintf(buf, sizeof buf, "%016llx%016llx", static_cast<unsigned long long>(h.high64),
                 static_cast<unsigned long long>(h.low64));
-  return buf;
+  out.hash = buf;
+  return out;
 }
 
 void write_seal(const fs::path& file, const Site& site) {
-  const std::string bytes = read_bytes(file, site);
-  if (bytes.size() < kSealBytes) site.fail("", "file shorter than its seal block");
-  const std::string text = seal_text(bytes.size() - kSealBytes, hash_hex(bytes.data() + kSealBytes, bytes.size() - kSealBytes));
+  const SealedBytes b = hash_after_seal(file, site);
+  if (b.head.size() < kSealBytes) site.fail("", "file shorter than its seal block");
+  const std::string text = seal_text(b.length, b.hash);
   std::fstream io(file, std::ios::in | std::ios::out | std::ios::binary);
   io.write(text.data(), static_cast<std::streamsize>(text.size()));
   io.flush();
@@ -554,17 +574,16 @@ void write_seal(const fs::path& file, const Site& site) {
 }
 
 void check_seal(const fs::path& file, const Site& site) {
-  const std::string bytes = read_bytes(file, site);
+  const SealedBytes b = hash_after_seal(file, site);
   const std::string magic(kSealMagic);
-  if (bytes.compare(0, magic.size(), magic) != 0)
+  if (b.head.compare(0, magic.size(), magic) != 0)
     site.fail("seal", "not a granular-solids checkpoint (no seal block at the start of the file)");
-  if (bytes.size() < kSealBytes) site.fail("seal", "file is shorter than its seal block (truncated)");
-  const std::size_t n = bytes.size() - kSealBytes;
-  const std::string expected = seal_text(n, hash_hex(bytes.data() + kSealBytes, n));
-  if (bytes.compare(0, kSealBytes, expected) != 0) {
-    std::string header(bytes.data(), ::strnlen(bytes.data(), kSealBytes));
+  if (b.head.size() < kSealBytes) site.fail("seal", "file is shorter than its seal block (truncated)");
+  const std::string expected = seal_text(b.length, b.hash);
+  if (b.head.compare(0, kSealBytes, expected) != 0) {
+    std::string header(b.head.data(), ::strnlen(b.head.data(), kSealBytes));
     std::replace(header.begin(), header.end(), '\n', ' ');
-    site.fail("seal", "file bytes do not match the seal (damaged or truncated: " + std::to_string(n) +
+    site.fail("seal", "file bytes do not match the seal (damaged or truncated: " + std::to_string(b.length) +
                           " bytes after the seal; seal says: " + header.substr(magic.size()) + ")");
   }
 }

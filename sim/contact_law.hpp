@@ -56,7 +56,9 @@ inline ContactForce contact_force(const ContactKinematics& c, const LinearLaw& l
 // One velocity-Verlet time step of the law: the incremental spring update around
 // contact_force (these operations, in this order, are what the checkpoint digests pin down).
 //   s += vt dt, then the force at s; if sliding: s = -ft / kt (the spring alone carries the
-//   sliding force; the dashpot is idle while sliding).
+//   sliding force; the dashpot is idle while sliding), computed as -ft * (1 / kt): the pair
+//   kernel multiplies by the reciprocal it holds, since a division per pair would occupy the
+//   divider that the normal's 1 / d and the sqrt already queue on.
 // Out of contact (xi <= 0) the history is erased.
 inline ContactForce linear_spring_dashpot(const ContactKinematics& c, const LinearLaw& law,
                                           const PairDashpots& d, double dt, double& spring) {
@@ -66,7 +68,7 @@ inline ContactForce linear_spring_dashpot(const ContactKinematics& c, const Line
   }
   spring += c.vt * dt;
   const ContactForce f = contact_force(c, law, d, spring);
-  if (f.sliding) spring = -f.ft / law.kt;
+  if (f.sliding) spring = -f.ft * (1.0 / law.kt);
   return f;
 }
 

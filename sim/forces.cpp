@@ -122,7 +122,7 @@ GS_KERNEL void pair_chunk(const std::int32_t* __restrict I, const std::int32_t* 
                           double* __restrict FT, double* __restrict OV, const PairLaw k, std::size_t p0, std::size_t p1,
                           double* __restrict bfx, double* __restrict bfy, double* __restrict bft) {
   const double W = k.width;
-  const double kn = k.kn, kt = k.kt, mu = k.mu, dt = k.dt;
+  const double kn = k.kn, kt = k.kt, mu = k.mu, dt = k.dt, inv_kt = 1.0 / k.kt;
   const double gn0 = k.gamma_n0, gt0 = k.gamma_t0, tfrac = k.tfrac;
   const std::size_t len = p1 - p0;
   for (std::size_t q = 0; q < len; ++q) {
@@ -140,7 +140,7 @@ GS_KERNEL void pair_chunk(const std::int32_t* __restrict I, const std::int32_t* 
     const double cr = CRIT[p];
     const double gn = gn0 + cr, gt = gt0 + tfrac * cr;
     // linear_spring_dashpot: s += vt dt; fn = max(0, kn xi - gn vn); ft* = -kt s - gt vt;
-    // Coulomb: |ft*| > mu fn -> ft = mu fn sign(ft*), s = -ft / kt. Apart: all zero.
+    // Coulomb: |ft*| > mu fn -> ft = mu fn sign(ft*), s = -ft (1 / kt). Apart: all zero.
     const bool touching = ov > 0.0;
     double s = SPRING[p] + vt * dt;
     double fn = kn * ov - gn * vn;
@@ -149,7 +149,7 @@ GS_KERNEL void pair_chunk(const std::int32_t* __restrict I, const std::int32_t* 
     const double limit = mu * fn;
     const bool sliding = std::fabs(ft) > limit;
     ft = sliding ? std::copysign(limit, ft) : ft;
-    s = sliding ? -ft / kt : s;
+    s = sliding ? -ft * inv_kt : s;
     fn = touching ? fn : 0.0;
     ft = touching ? ft : 0.0;
     s = touching ? s : 0.0;

@@ -407,12 +407,12 @@ int resume_run(const fs::path& run_dir, const RunOptions& opt) {
   fs::path from;
   for (const auto& [k, file] : found) {
     try {
-      const ckpt::Checkpoint c = ckpt::read(file);
+      ckpt::Checkpoint c = ckpt::read(file);
       const auto id = c.root.find("run_id");
       const std::string* run_id = id == c.root.end() ? nullptr : std::get_if<std::string>(&id->second);
       if (!run_id || *run_id != info.run_id)
         throw ckpt::CheckpointError(file.string(), "/run_id", "belongs to another run (run_id differs from run.toml's)");
-      restored = restore(c, cfg, file.string());
+      restored = restore(std::move(c), cfg, file.string());
       from = file;
       break;
     } catch (const ckpt::CheckpointError& err) {

@@ -33,6 +33,18 @@ std::vector<double> sized_doubles(const ckpt::Group& g, const std::string& where
   return v;
 }
 
+// The same check, moving the column out of a checkpoint the caller gave up (restore(&&)),
+// or copying it from one it keeps.
+std::vector<double> sized_column(const ckpt::Group& g, bool take, const std::string& where, const char* name,
+                                 std::size_t rows, const std::string& key, const std::string& file) {
+  const auto& v = g.doubles(name, where);
+  if (v.size() != rows)
+    throw ckpt::CheckpointError(file, where + "/" + name,
+                                "expected " + std::to_string(rows) + " rows like " + key + ", found " +
+                                    std::to_string(v.size()));
+  return take ? std::move(const_cast<std::vector<double>&>(v)) : v;
+}
+
 ckpt::Group samples_group(const std::vector<Sample>& smp) {
   std::vector<std::int64_t> step, phase;
   std::vector<double> t, e, sxx, syy, sxy, wb, wt, por, z, ke, rate;
@@ -106,13 +118,18 @@ ckpt::Checkpoint make_checkpoint(const System& s, const ProtocolState& p, const 
   return c;
 }
 
-Restored restore(const ckpt::Checkpoint& c, const Config& cfg, const std::string& file) {
+namespace {
+
+// take: the checkpoint is the caller's to give up (restore(Checkpoint&&)): its columns move
+// into the system instead of being copied, so a large restore holds one copy of the state,
+// not two (docs/PERFORMANCE.md, memory per grain).
+Restored restore_from(const ckpt::Checkpoint& c, bool take, const Config& cfg, const std::string& file) {
   const ckpt::Group& gg = c.group("state/grains");
   const std::string gw = "/state/grains";
   Grains g;
   g.id = gg.integers("id", gw);
   const std::size_t n = g.id.size();
-  const auto column = [&](const char* name) { return sized_doubles(gg, gw, name, n, gw + "/id", file); };
+  const auto column = [&](const char* name) { return sized_column(gg, take, gw, name, n, gw + "/id", file); };
   g.x = column("x");
   g.y = column("y");
   g.vx = column("vx");
@@ -196,16 +213,23 @@ Restored restore(const ckpt::Checkpoint& c, const Config& cfg, const std::string
   const auto& ci = cg.integers("i", cw);
   const auto& cj = cg.integers("j", cw);
   const auto contact_column = [&](const char* name) {
-    return sized_doubles(cg, cw, name, ci.size(), cw + "/i", file);
+    return sized_column(cg, take, cw, name, ci.size(), cw + "/i", file);
   };
   ContactHistory h;
   h.spring = contact_column("spring");
   h.fn = contact_column("normal_force");
   h.ft = contact_column("tangential_force");
   h.overlap = contact_column("overlap");
-  h.nx = contact_column("normal_x");
-  h.ny = contact_column("normal_y");
+  // The normals are part of the schema (the analyzer reads them) but follow from the
+  // positions: checked for length, not loaded (set_history does not use them).
+  for (const char* name : {"normal_x", "normal_y"})
+    if (cg.doubles(name, cw).size() != ci.size())
+      throw ckpt::CheckpointError(file, cw + "/" + name,
+                                  "expected " + std::to_string(ci.size()) + " rows like " + cw + "/i, found " +
+                                      std::to_string(cg.doubles(name, cw).size()));
   if (cj.size() != ci.size()) throw ckpt::CheckpointError(file, cw + "/j", "length differs from /state/contacts/i");
+  h.i.reserve(ci.size());
+  h.j.reserve(ci.size());
   for (std::size_t q = 0; q < ci.size(); ++q) {
     if (ci[q] < 0 || cj[q] <= ci[q] || cj[q] >= static_cast<std::int64_t>(n) ||
         (q > 0 && (ci[q] < ci[q - 1] || (ci[q] == ci[q - 1] && cj[q] <= cj[q - 1]))))
@@ -213,6 +237,8 @@ Restored restore(const ckpt::Checkpoint& c, const Config& cfg, const std::string
     h.i.push_back(static_cast<std::int32_t>(ci[q]));
     h.j.push_back(static_cast<std::int32_t>(cj[q]));
   }
+  if (take)
+    for (const char* name : {"i", "j"}) std::vector<std::int64_t>().swap(const_cast<std::vector<std::int64_t>&>(cg.integers(name, cw)));
   try {
     set_history(s, h);
   } catch (const std::invalid_argument& e) {
@@ -220,6 +246,17 @@ Restored restore(const ckpt::Checkpoint& c, const Config& cfg, const std::string
   }
   r.protocol = std::move(p);
   return r;
+}
+
+}  // namespace
+
+Restored restore(const ckpt::Checkpoint& c, const Config& cfg, const std::string& file) {
+  return restore_from(c, false, cfg, file);
+}
+
+Restored restore(ckpt::Checkpoint&& c, const Config& cfg, const std::string& file) {
+  ckpt::Checkpoint owned = std::move(c);  // freed on return, whatever happens
+  return restore_from(owned, true, cfg, file);
 }
 
 Packing packing_from_checkpoint(const ckpt::Checkpoint& c, const std::string& file) {

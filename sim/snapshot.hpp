@@ -26,6 +26,9 @@ struct Restored {
 // Throws ckpt::CheckpointError naming the dataset when something required is missing or
 // inconsistent (lengths, indices).
 Restored restore(const ckpt::Checkpoint& c, const Config& cfg, const std::string& file);
+// The same from a checkpoint given up by the caller: its columns move into the system
+// instead of being copied (one copy of a large state in memory, not two).
+Restored restore(ckpt::Checkpoint&& c, const Config& cfg, const std::string& file);
 
 // Grains and walls of a checkpoint's /state as a starting packing (packing.file = *.h5).
 struct Packing;
