@@ -57,7 +57,6 @@ inline std::size_t bytes_held(const System& s) {
                         &s.y_ref, &s.r_omega, &s.pairs.spring, &s.pairs.crit, &s.pairs.rsum, &s.pairs.fn, &s.pairs.ft,
                         &s.pairs.overlap})
     b += bytes(*v);
-  b += s.xv.capacity() * sizeof(double);
   for (const auto* v : {&s.pairs.i, &s.pairs.j, &s.plan.pair_start, &s.plan.cross_start, &s.plan.cross,
                         &s.plan.wall_grains, &s.plan.wall_start})
     b += bytes(*v);

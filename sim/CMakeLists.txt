@@ -11,7 +11,7 @@ endif()
 # mapping to the checkpoint contract. Used by every binary.
 add_library(gs_engine STATIC
   system.cpp neighbors.cpp forces.cpp model.cpp measure.cpp generate.cpp protocol.cpp snapshot.cpp runner.cpp
-  integrator.cpp integrator_compare.cpp lammps.cpp tile.cpp pair_kernel_avx512.cpp)
+  integrator.cpp integrator_compare.cpp lammps.cpp tile.cpp)
 target_link_libraries(gs_engine PUBLIC gs_config gs_checkpoints Eigen3::Eigen PkgConfig::XXHASH)
 # The step loop's kernels: std::sqrt without errno (the result is the same correctly rounded
 # value; errno is never read) so that the pair loop vectorises (docs/PERFORMANCE.md).

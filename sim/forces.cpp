@@ -22,7 +22,6 @@
 
 #include "sim/contact_law.hpp"
 #include "sim/hertz_mindlin.hpp"
-#include "sim/pair_kernel.hpp"
 #include "sim/parallel.hpp"
 #include "sim/system.hpp"
 
@@ -96,9 +95,12 @@ inline WallResult wall_force(const System& s, std::size_t k, double gap, double 
 // between the vectorised force loop and the serial scatter.
 constexpr std::size_t kChunk = 256;
 
-// The scalars of the pair kernel are a PairLaw (pair_kernel.hpp); its arrays are parameters
-// of the portable kernel (GCC honours __restrict on parameters, which lets it vectorise the
-// indexed loads; on struct members it does not).
+// The scalars of the pair kernel (the arrays are its parameters: GCC honours __restrict on
+// parameters, which lets it vectorise the indexed loads).
+struct PairLaw {
+  double width, kn, kt, mu, dt, gamma_n0, gamma_t0, tfrac;
+};
+
 // The kernels are compiled for the baseline x86-64 and for x86-64-v3 (AVX2) and -v4 (AVX-512),
 // picked at load time by the CPU (GCC's function multi-versioning). -ffp-contract=off holds
 // for every version and IEEE +, -, *, / and sqrt round the same in every vector width, so the
@@ -212,7 +214,7 @@ GS_KERNEL void half_kick(double* __restrict vx, double* __restrict vy, double* _
 
 // Phase A of tile t: its pairs' forces, and the sums over the pairs inside the tile.
 template <class Law>
-void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, bool avx512, std::size_t t) {
+void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t t) {
   Grains& g = s.grains;
   const StepPlan& plan = s.plan;
   const std::size_t k0 = t * plan.tile, k1 = std::min(g.size(), k0 + plan.tile);
@@ -232,13 +234,9 @@ void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, bool avx512,
     const std::size_t p1 = std::min(p_end, p0 + kChunk);
     PairList& pl = s.pairs;
     if constexpr (std::is_same_v<Law, LinearLaw>) {
-      const PairInputs in{I, J, g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), s.xv.data(), s.r_omega.data(),
-                          pl.rsum.data(), pl.crit.data()};
-      const PairOutputs out{pl.spring.data(), pl.fn.data(), pl.ft.data(), pl.overlap.data()};
-      if (avx512)
-        pair_chunk_avx512(in, out, pair_law, p0, p1, bfx, bfy, bft);
-      else
-        pair_chunk_portable(in, out, pair_law, p0, p1, bfx, bfy, bft);
+      pair_chunk(I, J, g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), s.r_omega.data(), pl.rsum.data(), pl.crit.data(),
+                 pl.spring.data(), pl.fn.data(), pl.ft.data(), pl.overlap.data(),
+                 pair_law, p0, p1, bfx, bfy, bft);
     } else {
       pair_chunk_hertz(s, law, p0, p1, bfx, bfy, bft);
     }
@@ -456,18 +454,11 @@ void verlet_forces_with(System& s, const Law& law, bool kick) {
   const Model& md = s.model;
   const PairLaw pair_law{s.walls.width, md.kn, md.kt, s.mu, md.dt, md.gamma_n0, md.gamma_t0, md.tfrac};
   const std::size_t tiles = s.plan.tiles(), n = s.grains.size();
-  const bool avx512 = pair_kernel() == PairKernel::Auto && avx512_pair_kernel_available() && s.xv.size() == 4 * n;
-  parallel_tiles(tiles, n, [&](std::size_t t) { tile_pairs(s, law, pair_law, avx512, t); });
+  parallel_tiles(tiles, n, [&](std::size_t t) { tile_pairs(s, law, pair_law, t); });
   parallel_tiles(tiles, n, [&](std::size_t t) { tile_finish(s, law, t, kick); });
 }
 
 }  // namespace
-
-void pair_chunk_portable(const PairInputs& in, const PairOutputs& out, const PairLaw& k, std::size_t p0,
-                         std::size_t p1, double* bfx, double* bfy, double* bft) {
-  pair_chunk(in.I, in.J, in.X, in.Y, in.VX, in.VY, in.RW, in.RSUM, in.CRIT, out.SPRING, out.FN, out.FT, out.OV, k,
-             p0, p1, bfx, bfy, bft);
-}
 
 void verlet_forces(System& s, bool kick) {
   const Model& m = s.model;
@@ -480,14 +471,7 @@ void verlet_forces(System& s, bool kick) {
 void compute_forces(System& s) {
   const Grains& g = s.grains;
   s.r_omega.resize(g.size());
-  s.xv.resize(4 * g.size());
-  for (std::size_t k = 0; k < g.size(); ++k) {
-    s.r_omega[k] = g.radius[k] * g.omega[k];
-    s.xv[4 * k] = g.x[k];
-    s.xv[4 * k + 1] = g.y[k];
-    s.xv[4 * k + 2] = g.vx[k];
-    s.xv[4 * k + 3] = g.vy[k];
-  }
+  for (std::size_t k = 0; k < g.size(); ++k) s.r_omega[k] = g.radius[k] * g.omega[k];
   verlet_forces(s, false);
 }
 

@@ -51,8 +51,7 @@ namespace {
 GS_KERNEL bool kick_drift(double* __restrict x, double* __restrict y, double* __restrict vx, double* __restrict vy,
                           double* __restrict om, const double* __restrict fx, const double* __restrict fy,
                           const double* __restrict tq, const double* __restrict m, const double* __restrict in,
-                          const double* __restrict r, double* __restrict rw, double* __restrict xv,
-                          const double* __restrict x_ref, const double* __restrict y_ref, std::size_t k0,
+                          const double* __restrict r, double* __restrict rw, const double* __restrict x_ref, const double* __restrict y_ref, std::size_t k0,
                           std::size_t k1, double dt, double W, double limit) {
   const double half = 0.5 * dt, hw = 0.5 * W;
   int moved = 0;
@@ -70,10 +69,6 @@ GS_KERNEL bool kick_drift(double* __restrict x, double* __restrict y, double* __
     const double yn = y[k] + dt * v;
     x[k] = xn;
     y[k] = yn;
-    xv[4 * k] = xn;  // the pair kernel's record of the grain (system.hpp)
-    xv[4 * k + 1] = yn;
-    xv[4 * k + 2] = u;
-    xv[4 * k + 3] = v;
     double dx = xn - x_ref[k];  // minimum image, as in needs_rebuild
     dx = dx > hw ? dx - W : dx;
     dx = dx < -hw ? dx + W : dx;
@@ -98,13 +93,12 @@ bool kick_and_drift(System& s) {
     s.y_ref.assign(n, 0.0);
   }
   s.r_omega.resize(n);
-  s.xv.resize(4 * n);
   const std::size_t tile = std::max<std::size_t>(1, s.plan.tile), ranges = (n + tile - 1) / tile;
   std::vector<char> moved(ranges, 0);
   parallel_tiles(ranges, n, [&](std::size_t t) {
     moved[t] = kick_drift(g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), g.omega.data(), g.fx.data(),
                           g.fy.data(), g.torque.data(), g.mass.data(), g.inertia.data(), g.radius.data(),
-                          s.r_omega.data(), s.xv.data(), s.x_ref.data(),
+                          s.r_omega.data(), s.x_ref.data(),
                           s.y_ref.data(), t * tile, std::min(n, (t + 1) * tile), dt, W, half_skin * half_skin);
   });
   return rebuild || std::find(moved.begin(), moved.end(), 1) != moved.end();

@@ -4,7 +4,6 @@
 // half kick, drift, neighbours, contact forces, half kick (sim/system.cpp).
 #include <cmath>
 #include <cstdint>
-#include <new>
 #include <vector>
 
 #include "sim/model.hpp"
@@ -77,19 +76,6 @@ struct StepPlan {
   std::size_t tiles() const { return pair_start.empty() ? 0 : pair_start.size() - 1; }
 };
 
-// A std::allocator for 64-byte (cache line) aligned arrays.
-template <class T>
-struct CacheAligned {
-  using value_type = T;
-  CacheAligned() = default;
-  template <class U>
-  CacheAligned(const CacheAligned<U>&) noexcept {}
-  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t{64})); }
-  void deallocate(T* p, std::size_t) noexcept { ::operator delete(p, std::align_val_t{64}); }
-  template <class U>
-  bool operator==(const CacheAligned<U>&) const noexcept { return true; }
-};
-
 struct System {
   Model model;
   Grains grains;
@@ -106,10 +92,6 @@ struct System {
   // r omega of every grain [m/s], for the pair kernel (written by kick_and_drift and by
   // compute_forces: one array gathered per pair instead of two).
   std::vector<double> r_omega;
-  // x, y, vx, vy of grain k at 4k .. 4k+3, 32-byte records in cache-line aligned storage:
-  // the AVX-512 pair kernel loads a pair end in one instruction (sim/pair_kernel.hpp).
-  // Written with r_omega; a copy of the state, never read back into it.
-  std::vector<double, CacheAligned<double>> xv;
   std::int64_t rebuilds = 0;
 };
 
