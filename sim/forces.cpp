@@ -240,23 +240,27 @@ void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t 
     } else {
       pair_chunk_hertz(s, law, p0, p1, bfx, bfy, bft);
     }
-    // Both grains of each pair inside the tile, in list order, through memory: a fixed trip
-    // count and no branch (the partners per grain vary, and a loop over each grain's run of
-    // pairs mispredicts its exit about once per grain). A pair shared with a later tile adds
-    // +-0.0 here (x + 0.0 == x: no bit changes) and its real sums in phase B; its j side is
-    // redirected to grain i, which the same -0.0 leaves unchanged.
-    for (std::size_t p = p0; p < p1; ++p) {
-      const std::int32_t a = I[p], bj = J[p];
-      const bool inside = bj < end;
-      const std::int32_t b = inside ? bj : a;
-      const std::size_t q = p - p0;
-      const double px = inside ? bfx[q] : 0.0, py = inside ? bfy[q] : 0.0, pt = inside ? bft[q] : 0.0;
-      fx[a] += px;
-      fy[a] += py;
-      tq[a] -= r[a] * pt;  // torque -r ft on both grains of the pair
-      fx[b] -= px;
-      fy[b] -= py;
-      tq[b] -= r[b] * pt;
+    // The list is sorted by i: grain i's sum stays in registers over its run of pairs (the
+    // same additions in the same order as one at a time through memory, without the chain of
+    // store-to-load forwarding); each j is distinct within a run.
+    for (std::size_t p = p0; p < p1;) {
+      const std::int32_t a = I[p];
+      double ax = fx[a], ay = fy[a], at = tq[a];
+      const double ra = r[a];
+      for (; p < p1 && I[p] == a; ++p) {
+        const std::int32_t b = J[p];
+        if (b >= end) continue;  // shared with a later tile: phase B
+        const std::size_t q = p - p0;
+        ax += bfx[q];
+        ay += bfy[q];
+        at -= ra * bft[q];  // torque -r ft on both grains of the pair
+        fx[b] -= bfx[q];
+        fy[b] -= bfy[q];
+        tq[b] -= r[b] * bft[q];
+      }
+      fx[a] = ax;
+      fy[a] = ay;
+      tq[a] = at;
     }
   }
 }
