@@ -229,6 +229,8 @@ void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t 
   const std::int32_t* J = s.pairs.j.data();
   const auto end = static_cast<std::int32_t>(k1);
   alignas(64) double bfx[kChunk], bfy[kChunk], bft[kChunk];
+  double* __restrict cross_force = s.cross_force.data();
+  auto slot = static_cast<std::size_t>(plan.cross_slot_start[t]);
   const auto p_end = static_cast<std::size_t>(plan.pair_start[t + 1]);
   for (auto p0 = static_cast<std::size_t>(plan.pair_start[t]); p0 < p_end; p0 += kChunk) {
     const std::size_t p1 = std::min(p_end, p0 + kChunk);
@@ -249,8 +251,13 @@ void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t 
       const double ra = r[a];
       for (; p < p1 && I[p] == a; ++p) {
         const std::int32_t b = J[p];
-        if (b >= end) continue;  // shared with a later tile: phase B
         const std::size_t q = p - p0;
+        if (b >= end) {  // shared with a later tile: its force waits for phase B
+          cross_force[2 * slot] = bfx[q];
+          cross_force[2 * slot + 1] = bfy[q];
+          ++slot;
+          continue;
+        }
         ax += bfx[q];
         ay += bfy[q];
         at -= ra * bft[q];  // torque -r ft on both grains of the pair
@@ -278,9 +285,9 @@ void tile_finish(System& s, const Law& law, std::size_t t, bool kick) {
     const std::int32_t e = plan.cross[static_cast<std::size_t>(q)];
     const auto p = static_cast<std::size_t>(e >> 1);
     const auto k = static_cast<std::size_t>((e & 1) ? pl.j[p] : pl.i[p]);
-    // The force of phase A's kernel: the normal again from the positions (same bits).
-    const PairNormal n = pair_normal(s, p);
-    const double fx = pair_fx(pl.fn[p], pl.ft[p], n), fy = pair_fy(pl.fn[p], pl.ft[p], n);
+    // The force phase A's kernel computed (pair_fx, pair_fy of the pair).
+    const auto slot = static_cast<std::size_t>(plan.cross_slot[static_cast<std::size_t>(q)]);
+    const double fx = s.cross_force[2 * slot], fy = s.cross_force[2 * slot + 1];
     if (e & 1) {  // this grain is j: opposite force
       g.fx[k] -= fx;
       g.fy[k] -= fy;

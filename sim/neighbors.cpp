@@ -168,12 +168,21 @@ StepPlan make_step_plan(System& s, std::size_t tile) {
     }
   std::partial_sum(plan.cross_start.begin(), plan.cross_start.end(), plan.cross_start.begin());
   plan.cross.resize(static_cast<std::size_t>(plan.cross_start.back()));
+  plan.cross_slot.resize(plan.cross.size());
+  plan.cross_slot_start.assign(tiles + 1, 0);
   std::vector<std::int32_t> fill(plan.cross_start.begin(), plan.cross_start.end() - 1);
+  std::int32_t slot = 0;
   for (std::size_t p = 0; p < m; ++p)
     if (tile_of(pl.i[p]) != tile_of(pl.j[p])) {
-      plan.cross[static_cast<std::size_t>(fill[tile_of(pl.i[p])]++)] = static_cast<std::int32_t>(2 * p);
-      plan.cross[static_cast<std::size_t>(fill[tile_of(pl.j[p])]++)] = static_cast<std::int32_t>(2 * p + 1);
+      const auto ei = static_cast<std::size_t>(fill[tile_of(pl.i[p])]++);
+      const auto ej = static_cast<std::size_t>(fill[tile_of(pl.j[p])]++);
+      plan.cross[ei] = static_cast<std::int32_t>(2 * p);
+      plan.cross[ej] = static_cast<std::int32_t>(2 * p + 1);
+      plan.cross_slot[ei] = plan.cross_slot[ej] = slot++;
+      ++plan.cross_slot_start[tile_of(pl.i[p]) + 1];
     }
+  std::partial_sum(plan.cross_slot_start.begin(), plan.cross_slot_start.end(), plan.cross_slot_start.begin());
+  s.cross_force.assign(2 * static_cast<std::size_t>(slot), 0.0);
 
   // Wall candidates: grains within one skin of a wall. Until the next rebuild no grain moves
   // more than skin/2 and no wall more than skin/2 (advance's criterion), so no other grain

@@ -68,8 +68,10 @@ struct StepPlan {
   std::size_t tile = 1;                      // grains per tile
   std::vector<std::int32_t> pair_start;      // tile t's pairs (i in t): [pair_start[t], pair_start[t+1])
   // Pairs whose grains lie in different tiles, listed under both tiles in list order:
-  // entry 2p (the tile's grain is i of pair p) or 2p + 1 (it is j).
-  std::vector<std::int32_t> cross_start, cross;
+  // entry 2p (the tile's grain is i of pair p) or 2p + 1 (it is j), and beside each entry the
+  // pair's slot in System::cross_force. Slots follow the list order, so tile t's phase A
+  // writes slots [cross_slot_start[t], cross_slot_start[t + 1]) in turn.
+  std::vector<std::int32_t> cross_start, cross, cross_slot, cross_slot_start;
   // Grains within one skin of a wall (the only ones that can touch it before the next
   // rebuild), ascending; tile t's are [wall_start[t], wall_start[t+1]).
   std::vector<std::int32_t> wall_grains, wall_start;
@@ -92,6 +94,9 @@ struct System {
   // r omega of every grain [m/s], for the pair kernel (written by kick_and_drift and by
   // compute_forces: one array gathered per pair instead of two).
   std::vector<double> r_omega;
+  // The force on i (fx, fy) of each pair shared by two tiles (slot k at 2k, 2k + 1): phase A
+  // computes it, phase B adds it to both grains (StepPlan::cross_slot).
+  std::vector<double> cross_force;
   std::int64_t rebuilds = 0;
 };
 
