@@ -3,24 +3,30 @@
 // same number of steps), so that scripts/bench can run both side by side.
 //
 //   build/benchmarks/bench_run CHECKPOINT [--steps N] [--threads T] [--wall-speed V]
-//                              [--friction MU] [--tile K] [--json]
+//                              [--friction MU] [--tile K] [--order random|z] [--json]
 //
 // Both walls close at V [m/s] (default 0.05, as in bench_step and the peer benchmarks) with
 // friction MU (default: the checkpoint's contact.friction). --tile K replicates the packing K
 // times along x in memory (LAMMPS: replicate K 1 1); the copies start without contact history,
-// like LAMMPS after read_data. Only the step loop is timed (LAMMPS's "Loop time" likewise).
+// like LAMMPS after read_data. --order renumbers the grains first (history kept): random (a
+// fixed shuffle: what an unsorted large packing gives) or z (sim/generate.hpp's Z order, as a
+// new run sorts its packing). Only the step loop is timed (LAMMPS's "Loop time" likewise).
 // Prints the grain-steps per second and, in this project's conventions (compression
 // positive), the wall loads and the stress with and without the walls' part.
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <numeric>
+#include <random>
 #include <string>
 
 #include "checkpoints/checkpoint.hpp"
 #include "sim/config.hpp"
+#include "sim/generate.hpp"
 #include "sim/measure.hpp"
 #include "sim/snapshot.hpp"
 #include "sim/system.hpp"
@@ -28,10 +34,64 @@
 namespace {
 
 constexpr const char* kUsage =
-    "bench_run CHECKPOINT [--steps N] [--threads T] [--wall-speed V] [--friction MU] [--tile K] [--json]\n"
+    "bench_run CHECKPOINT [--steps N] [--threads T] [--wall-speed V] [--friction MU] [--tile K]\n"
+    "          [--order random|z] [--json]\n"
     "Times N velocity-Verlet steps of a checkpoint's state with both walls closing at V m/s (default\n"
     "0.05) and prints grain-steps/s, the wall loads [N/m] and the stress [Pa] at the end. --tile K\n"
-    "replicates the packing K times along x (as LAMMPS's replicate K 1 1). --json: one JSON line.\n";
+    "replicates the packing K times along x (as LAMMPS's replicate K 1 1). --order renumbers the grains\n"
+    "first: random (a fixed shuffle) or z (Z order, as a new run sorts its packing). --json: one JSON line.\n";
+
+// The same state with row r holding old row order[r]; the contact history follows its grains
+// (a pair that turns round, i > j, keeps fn, ft and the spring: n and t both flip).
+gs::System reordered(const gs::System& s, const std::vector<std::size_t>& order) {
+  const std::size_t n = s.grains.size();
+  gs::System out;
+  out.model = s.model;
+  out.walls = s.walls;
+  out.mu = s.mu;
+  out.step = s.step;
+  out.time = s.time;
+  gs::Grains& g = out.grains;
+  g.resize(n);
+  gs::WallContacts& w = out.wall;
+  for (auto* v : {&w.fn_bottom, &w.ft_bottom, &w.overlap_bottom, &w.fn_top, &w.ft_top, &w.overlap_top}) v->resize(n);
+  std::vector<std::int32_t> new_of(n);
+  for (std::size_t r = 0; r < n; ++r) {
+    const std::size_t k = order[r];
+    new_of[k] = static_cast<std::int32_t>(r);
+    g.id[r] = s.grains.id[k];
+    for (auto [dst, src] : {std::pair{&g.x, &s.grains.x}, {&g.y, &s.grains.y}, {&g.vx, &s.grains.vx},
+                            {&g.vy, &s.grains.vy}, {&g.omega, &s.grains.omega}, {&g.radius, &s.grains.radius},
+                            {&g.mass, &s.grains.mass}, {&g.inertia, &s.grains.inertia}, {&g.fx, &s.grains.fx},
+                            {&g.fy, &s.grains.fy}, {&g.torque, &s.grains.torque},
+                            {&g.wall_spring_bottom, &s.grains.wall_spring_bottom},
+                            {&g.wall_spring_top, &s.grains.wall_spring_top}, {&w.fn_bottom, &s.wall.fn_bottom},
+                            {&w.ft_bottom, &s.wall.ft_bottom}, {&w.overlap_bottom, &s.wall.overlap_bottom},
+                            {&w.fn_top, &s.wall.fn_top}, {&w.ft_top, &s.wall.ft_top}, {&w.overlap_top, &s.wall.overlap_top}})
+      (*dst)[r] = (*src)[k];
+  }
+  const gs::ContactHistory h = gs::contact_history(s);
+  std::vector<std::size_t> idx(h.i.size());
+  std::vector<std::pair<std::int32_t, std::int32_t>> ij(h.i.size());
+  for (std::size_t e = 0; e < h.i.size(); ++e) {
+    ij[e] = {new_of[static_cast<std::size_t>(h.i[e])], new_of[static_cast<std::size_t>(h.j[e])]};
+    if (ij[e].first > ij[e].second) std::swap(ij[e].first, ij[e].second);
+    idx[e] = e;
+  }
+  std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return ij[a] < ij[b]; });
+  gs::ContactHistory t;
+  for (std::size_t e : idx) {
+    t.i.push_back(ij[e].first);
+    t.j.push_back(ij[e].second);
+    t.spring.push_back(h.spring[e]);
+    t.fn.push_back(h.fn[e]);
+    t.ft.push_back(h.ft[e]);
+    t.overlap.push_back(h.overlap[e]);
+  }
+  gs::build_neighbors(out);
+  gs::set_history(out, t);
+  return out;
+}
 
 // K copies of the packing side by side along x; velocities and spins copied, history zero.
 gs::System tiled(const gs::System& s, int k) {
@@ -79,7 +139,7 @@ gs::Stress pair_stress(const gs::System& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string checkpoint;
+  std::string checkpoint, order;
   long long steps = 1000;
   int threads = 1, tile = 1;
   double wall_speed = 0.05, friction = -1.0;
@@ -101,6 +161,7 @@ int main(int argc, char** argv) {
     else if (arg == "--tile") tile = std::atoi(value());
     else if (arg == "--wall-speed") wall_speed = std::atof(value());
     else if (arg == "--friction") friction = std::atof(value());
+    else if (arg == "--order") order = value();
     else if (arg == "--json") json = true;
     else if (!arg.empty() && arg[0] != '-' && checkpoint.empty()) checkpoint = arg;
     else {
@@ -119,6 +180,24 @@ int main(int argc, char** argv) {
     s = gs::restore(std::move(c), cfg, checkpoint).system;
     s.mu = friction >= 0.0 ? friction : cfg.contact.friction;
     if (tile > 1) s = tiled(s, tile);
+    if (order == "random" || order == "z") {
+      std::vector<std::size_t> perm(s.grains.size());
+      std::iota(perm.begin(), perm.end(), 0);
+      if (order == "random") {
+        std::mt19937_64 rng(12345);
+        std::shuffle(perm.begin(), perm.end(), rng);
+      } else {
+        gs::Grains rows = s.grains;  // id := row, so the sorted ids are the permutation
+        std::iota(rows.id.begin(), rows.id.end(), 0);
+        const double r_max = *std::max_element(rows.radius.begin(), rows.radius.end());
+        gs::sort_spatially(rows, s.walls, 2.0 * r_max);
+        for (std::size_t r = 0; r < perm.size(); ++r) perm[r] = static_cast<std::size_t>(rows.id[r]);
+      }
+      s = reordered(s, perm);
+    } else if (!order.empty()) {
+      std::cerr << "bench_run: --order takes random or z, got " << order << "\n" << kUsage;
+      return 2;
+    }
   } catch (const std::exception& e) {
     std::cerr << "bench_run: " << e.what() << "\n";
     return 2;
@@ -148,14 +227,16 @@ int main(int argc, char** argv) {
   const gs::WallLoad load = gs::wall_load(s);
   const gs::Stress full = gs::contact_stress(s), pairs = pair_stress(s);
   const double rate = steps > 0 ? n * static_cast<double>(steps) / seconds : 0.0;
+  // Pairs whose grains lie in different tiles (summed in phase B): what the row order decides.
+  const double shared = s.pairs.size() ? 0.5 * static_cast<double>(s.plan.cross.size()) / static_cast<double>(s.pairs.size()) : 0.0;
   if (json) {
     std::printf("{\"code\": \"granular-sim\", \"grains\": %.0f, \"steps\": %lld, \"threads\": %d, \"seconds\": %.6g, "
                 "\"cpu_seconds\": %.6g, \"grain_steps_per_s\": %.6g, \"wall_bottom\": %.10g, \"wall_top\": %.10g, \"sigma_yy\": %.10g, "
                 "\"sigma_xx\": %.10g, \"sigma_yy_pairs\": %.10g, \"sigma_xx_pairs\": %.10g, \"coordination\": %.6g, "
-                "\"rebuilds\": %lld, \"pairs_per_grain\": %.4g}\n",
+                "\"rebuilds\": %lld, \"pairs_per_grain\": %.4g, \"shared_pair_fraction\": %.4g}\n",
                 n, steps, threads, seconds, cpu_seconds, rate, load.bottom, load.top, full.yy, full.xx, pairs.yy, pairs.xx,
                 gs::coordination(s), static_cast<long long>(s.rebuilds - rebuilds0),
-                static_cast<double>(s.pairs.size()) / n);
+                static_cast<double>(s.pairs.size()) / n, shared);
   } else {
     std::printf("%.0f grains, %lld steps, %d thread(s): %.4g s (CPU %.4g s), %.4g grain-steps/s\n", n, steps, threads,
                 seconds, cpu_seconds, rate);

@@ -144,4 +144,45 @@ Packing read_csv_packing(const std::string& path, const Config& c) {
   return p;
 }
 
+namespace {
+
+// The bits of v spread to the even positions (bit k -> bit 2k), for 32-bit v.
+std::uint64_t spread_bits(std::uint64_t v) {
+  v &= 0xffffffffULL;
+  v = (v | (v << 16)) & 0x0000ffff0000ffffULL;
+  v = (v | (v << 8)) & 0x00ff00ff00ff00ffULL;
+  v = (v | (v << 4)) & 0x0f0f0f0f0f0f0f0fULL;
+  v = (v | (v << 2)) & 0x3333333333333333ULL;
+  v = (v | (v << 1)) & 0x5555555555555555ULL;
+  return v;
+}
+
+}  // namespace
+
+void sort_spatially(Grains& g, const Walls& w, double cell) {
+  const std::size_t n = g.size();
+  if (n < 2 || !(cell > 0.0)) return;
+  std::vector<std::uint64_t> code(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto cx = static_cast<std::uint64_t>(std::max(0.0, std::floor(g.x[k] / cell)));
+    const auto cy = static_cast<std::uint64_t>(std::max(0.0, std::floor((g.y[k] - w.y_bottom) / cell)));
+    code[k] = spread_bits(cx) | (spread_bits(cy) << 1);
+  }
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return code[a] != code[b] ? code[a] < code[b] : g.id[a] < g.id[b];
+  });
+  const auto permute = [&](auto& v) {
+    if (v.size() != n) return;  // a column the packing does not fill yet
+    auto out = v;
+    for (std::size_t r = 0; r < n; ++r) out[r] = v[order[r]];
+    v = std::move(out);
+  };
+  permute(g.id);
+  for (auto* v : {&g.x, &g.y, &g.vx, &g.vy, &g.omega, &g.radius, &g.mass, &g.inertia, &g.fx, &g.fy, &g.torque,
+                  &g.wall_spring_bottom, &g.wall_spring_top})
+    permute(*v);
+}
+
 }  // namespace gs

@@ -43,4 +43,10 @@ Packing random_packing(const Config& c, Rng& rng);
 // must lie inside it and not overlap a wall. Errors name the file and the line.
 Packing read_csv_packing(const std::string& path, const Config& c);
 
+// Rows in Z (Morton) order of square cells of side `cell` [m] (ties by id; ids unchanged):
+// the step loop's tiles of consecutive rows then cover compact patches, so most pairs have
+// both grains in one tile and its grains in the caches (docs/PERFORMANCE.md). A new run's
+// packing is sorted once, before its first step; the order is part of its state after that.
+void sort_spatially(Grains& g, const Walls& w, double cell);
+
 }  // namespace gs

@@ -334,6 +334,8 @@ Packing initial_packing(const Config& cfg, Rng& rng, std::string& source) {
 
 System start_system(const Config& cfg, Packing p) {
   const double r_min = *std::min_element(p.grains.radius.begin(), p.grains.radius.end());
+  const double r_max = *std::max_element(p.grains.radius.begin(), p.grains.radius.end());
+  sort_spatially(p.grains, p.walls, 2.0 * r_max);
   System s = make_system(make_model(cfg, r_min), std::move(p.grains), p.walls);
   s.mu = cfg.compaction.friction;
   return s;

@@ -137,3 +137,40 @@ TEST(CheckpointPacking, ARunStartsFromAnotherRunsCheckpoint) {
   fs::remove_all(first);
   fs::remove_all(run);
 }
+
+// Z order: on a 32 x 32 lattice of grains (one per cell, ids in scrambled order), rows
+// 256 q .. 256 q + 255 are exactly the grains of one 16 x 16 quadrant (the first level of the
+// Morton curve), and within it the first 64 rows one 8 x 8 sub-quadrant: the tiles of
+// consecutive rows are compact patches. Every column moves with its row (a permutation).
+TEST(SpatialSort, RowsFollowTheZCurveAndColumnsMoveTogether) {
+  Grains g;
+  const int side = 32;
+  const double cell = 1.0;
+  g.resize(side * side);
+  for (int k = 0; k < side * side; ++k) {
+    const int scrambled = (k * 389) % (side * side);  // 389 is prime: a permutation of 0..1023
+    g.id[k] = scrambled;
+    g.x[k] = (scrambled % side + 0.5) * cell;
+    g.y[k] = (scrambled / side + 0.5) * cell;
+    g.radius[k] = 0.4 + 1e-4 * scrambled;  // a column that must move with its row
+  }
+  Walls w;
+  w.width = side * cell;
+  w.y_bottom = 0.0;
+  w.y_top = side * cell;
+  sort_spatially(g, w, cell);
+  std::vector<bool> seen(side * side, false);
+  for (int r = 0; r < side * side; ++r) {
+    const auto id = g.id[r];
+    ASSERT_FALSE(seen[id]) << "id " << id << " twice";
+    seen[id] = true;
+    EXPECT_DOUBLE_EQ(g.x[r], (id % side + 0.5) * cell);
+    EXPECT_DOUBLE_EQ(g.y[r], (id / side + 0.5) * cell);
+    EXPECT_DOUBLE_EQ(g.radius[r], 0.4 + 1e-4 * id);
+    const int cx = static_cast<int>(id % side), cy = static_cast<int>(id / side);
+    // Quadrant q = 0..3 in Z order: (x low, y low), (x high, y low), (x low, y high), (x high, y high).
+    const int q = (cx >= 16 ? 1 : 0) + (cy >= 16 ? 2 : 0);
+    EXPECT_EQ(r / 256, q) << "row " << r << " cell (" << cx << ", " << cy << ")";
+    if (r < 64) EXPECT_TRUE(cx < 8 && cy < 8) << "row " << r;
+  }
+}
