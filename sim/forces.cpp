@@ -22,6 +22,7 @@
 
 #include "sim/contact_law.hpp"
 #include "sim/hertz_mindlin.hpp"
+#include "sim/kernel.hpp"
 #include "sim/parallel.hpp"
 #include "sim/system.hpp"
 
@@ -101,16 +102,7 @@ struct PairLaw {
   double width, kn, kt, mu, dt, gamma_n0, gamma_t0, tfrac;
 };
 
-// The kernels are compiled for the baseline x86-64 and for x86-64-v3 (AVX2) and -v4 (AVX-512),
-// picked at load time by the CPU (GCC's function multi-versioning). -ffp-contract=off holds
-// for every version and IEEE +, -, *, / and sqrt round the same in every vector width, so the
-// versions give the same bits (docs/DETERMINISM.md); only the speed differs.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
-    !defined(GS_NO_MULTIVERSIONING)
-#define GS_KERNEL __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
-#else
-#define GS_KERNEL
-#endif
+// The kernels are GS_KERNEL (sim/kernel.hpp): one version per x86-64 level, the same bits.
 
 // Pairs [p0, p1): kinematics, the law of contact_law.hpp (linear_spring_dashpot, written with
 // selects instead of branches: the same operations in the same order for pairs in contact),

@@ -24,8 +24,12 @@ double porosity(const System& s);
 double void_fraction(const System& s);
 // Area of the lens where two disks of radii r1, r2 at distance d overlap [m^2].
 double lens_area(double r1, double r2, double d);
+// The same from the overlap xi = r1 + r2 - d, which the contacts know without the rounding of d.
+double lens_area_of_overlap(double r1, double r2, double xi);
 // Area of the circular segment of a disk of radius r cut by a line at distance h < r [m^2].
 double segment_area(double r, double h);
+// The same from the segment's height delta = r - h (thin segments: no cancellation).
+double segment_area_of_height(double r, double delta);
 
 // Mean coordination Z = 2 C / N over grain-grain contacts in force (fn > 0); walls excluded.
 double coordination(const System& s);

@@ -1,6 +1,7 @@
 // Grains set-up and the velocity-Verlet step.
 #include "sim/system.hpp"
 
+#include "sim/kernel.hpp"
 #include "sim/parallel.hpp"
 
 #include <algorithm>
@@ -38,12 +39,6 @@ System make_system(const Model& model, Grains grains, const Walls& walls) {
 
 namespace {
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
-    !defined(GS_NO_MULTIVERSIONING)
-#define GS_KERNEL __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
-#else
-#define GS_KERNEL
-#endif
 
 // Grains [k0, k1): half kick with the forces at t, drift to t + dt (x wrapped into [0, W)),
 // and the skin criterion of needs_rebuild on the way (an or-reduction: order-free). Returns
