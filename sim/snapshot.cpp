@@ -23,8 +23,8 @@ std::vector<std::int64_t> widen(const std::vector<std::int32_t>& v) { return {v.
 
 // A float64 column that must have as many rows as the group's key column (`key`, e.g.
 // /state/grains/id); a mismatch names the dataset.
-std::vector<double> sized_doubles(const ckpt::Group& g, const std::string& where, const char* name,
-                                  std::size_t rows, const std::string& key, const std::string& file) {
+const std::vector<double>& checked_column(const ckpt::Group& g, const std::string& where, const char* name,
+                                          std::size_t rows, const std::string& key, const std::string& file) {
   const auto& v = g.doubles(name, where);
   if (v.size() != rows)
     throw ckpt::CheckpointError(file, where + "/" + name,
@@ -33,16 +33,17 @@ std::vector<double> sized_doubles(const ckpt::Group& g, const std::string& where
   return v;
 }
 
-// The same check, moving the column out of a checkpoint the caller gave up (restore(&&)),
-// or copying it from one it keeps.
+// The same column moved out of a checkpoint the caller gave up (take: restore(&&)), or copied
+// from one it keeps.
 std::vector<double> sized_column(const ckpt::Group& g, bool take, const std::string& where, const char* name,
                                  std::size_t rows, const std::string& key, const std::string& file) {
-  const auto& v = g.doubles(name, where);
-  if (v.size() != rows)
-    throw ckpt::CheckpointError(file, where + "/" + name,
-                                "expected " + std::to_string(rows) + " rows like " + key + ", found " +
-                                    std::to_string(v.size()));
+  const auto& v = checked_column(g, where, name, rows, key, file);
   return take ? std::move(const_cast<std::vector<double>&>(v)) : v;
+}
+
+std::vector<double> sized_doubles(const ckpt::Group& g, const std::string& where, const char* name,
+                                  std::size_t rows, const std::string& key, const std::string& file) {
+  return sized_column(g, false, where, name, rows, key, file);
 }
 
 ckpt::Group samples_group(const std::vector<Sample>& smp) {
@@ -222,11 +223,7 @@ Restored restore_from(const ckpt::Checkpoint& c, bool take, const Config& cfg, c
   h.overlap = contact_column("overlap");
   // The normals are part of the schema (the analyzer reads them) but follow from the
   // positions: checked for length, not loaded (set_history does not use them).
-  for (const char* name : {"normal_x", "normal_y"})
-    if (cg.doubles(name, cw).size() != ci.size())
-      throw ckpt::CheckpointError(file, cw + "/" + name,
-                                  "expected " + std::to_string(ci.size()) + " rows like " + cw + "/i, found " +
-                                      std::to_string(cg.doubles(name, cw).size()));
+  for (const char* name : {"normal_x", "normal_y"}) checked_column(cg, cw, name, ci.size(), cw + "/i", file);
   if (cj.size() != ci.size()) throw ckpt::CheckpointError(file, cw + "/j", "length differs from /state/contacts/i");
   h.i.reserve(ci.size());
   h.j.reserve(ci.size());
