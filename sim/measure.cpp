@@ -5,23 +5,52 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 namespace gs {
+
+namespace {
+
+// The terms f (x) l of every listed pair (f on i, l = d n from j to i) in a loop that
+// vectorises: pair_normal's and pair_fx's expressions (the same bits); apart pairs +0.0.
+GS_KERNEL void stress_terms(const std::int32_t* __restrict I, const std::int32_t* __restrict J,
+                            const double* __restrict X, const double* __restrict Y, const double* __restrict FN,
+                            const double* __restrict FT, const double* __restrict OV, double width, std::size_t m,
+                            double* __restrict txx, double* __restrict tyy, double* __restrict txy,
+                            double* __restrict tyx) {
+  for (std::size_t p = 0; p < m; ++p) {
+    const PairNormal n = unit_normal(periodic_dx(X[I[p]] - X[J[p]], width), Y[I[p]] - Y[J[p]]);
+    const double lx = n.d * n.nx, ly = n.d * n.ny;
+    const bool touching = OV[p] > 0.0;
+    const double fx = touching ? pair_fx(FN[p], FT[p], n) : 0.0;
+    const double fy = touching ? pair_fy(FN[p], FT[p], n) : 0.0;
+    txx[p] = fx * lx;
+    tyy[p] = fy * ly;
+    txy[p] = fx * ly;
+    tyx[p] = fy * lx;
+  }
+}
+
+}  // namespace
 
 // Sums run serially in pair and grain order, so the results are independent of threads.
 Stress contact_stress(const System& s) {
   const PairList& pl = s.pairs;
   const Grains& g = s.grains;
+  const std::size_t m = pl.size();
+  thread_local std::vector<double> terms;
+  terms.resize(4 * m);
+  double* t = terms.data();
+  stress_terms(pl.i.data(), pl.j.data(), g.x.data(), g.y.data(), pl.fn.data(), pl.ft.data(), pl.overlap.data(),
+               s.walls.width, m, t, t + m, t + 2 * m, t + 3 * m);
+  // Every listed pair, apart ones adding +-0.0 (which changes no bit of a nonzero sum, and
+  // +0.0 + -0.0 is +0.0): no branch on the random pattern of apart pairs.
   double xx = 0, yy = 0, xy = 0, yx = 0;
-  for (std::size_t p = 0; p < pl.size(); ++p) {
-    if (pl.overlap[p] <= 0.0) continue;
-    const PairNormal n = pair_normal(s, p);  // branch vector l = d n from j to i
-    const double lx = n.d * n.nx, ly = n.d * n.ny;
-    const double fx = pair_fx(pl.fn[p], pl.ft[p], n), fy = pair_fy(pl.fn[p], pl.ft[p], n);
-    xx += fx * lx;
-    yy += fy * ly;
-    xy += fx * ly;
-    yx += fy * lx;
+  for (std::size_t p = 0; p < m; ++p) {
+    xx += t[p];
+    yy += t[m + p];
+    xy += t[2 * m + p];
+    yx += t[3 * m + p];
   }
   const WallContacts& w = s.wall;
   for (std::size_t k = 0; k < g.size(); ++k) {
@@ -188,10 +217,12 @@ double void_fraction(const System& s) {
   flag.resize(m);
   thin_lenses(pl.i.data(), pl.j.data(), g.radius.data(), pl.overlap.data(), m, segment_series().c, lens.data(),
               flag.data());
-  for (std::size_t p = 0; p < m; ++p) {
-    if (pl.overlap[p] <= 0.0) continue;
-    covered -= flag[p] ? lens_area_of_overlap(g.radius[pl.i[p]], g.radius[pl.j[p]], pl.overlap[p]) : lens[p];
-  }
+  // The few thick lenses by the closed form; then one branch-free sum in pair order (apart
+  // pairs subtract +0.0, which changes no bit): the pattern of apart pairs is random, and a
+  // branch on it mispredicts once in a few pairs in a sample that follows the step loop.
+  for (std::size_t p = 0; p < m; ++p)
+    if (flag[p]) lens[p] = lens_area_of_overlap(g.radius[pl.i[p]], g.radius[pl.j[p]], pl.overlap[p]);
+  for (std::size_t p = 0; p < m; ++p) covered -= lens[p];
   // The part of a disk beyond a wall lies outside the box.
   for (std::size_t k = 0; k < g.size(); ++k) {
     if (s.wall.overlap_bottom[k] > 0.0) covered -= segment_area_of_height(g.radius[k], s.wall.overlap_bottom[k]);
