@@ -69,16 +69,6 @@ fs::path set_aside(const fs::path& file) {
   return target;
 }
 
-std::string format_duration(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "?";
-  const long s = std::lround(seconds);
-  char buf[32];
-  if (s >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm", s / 3600, (s % 3600) / 60);
-  else if (s >= 60) std::snprintf(buf, sizeof buf, "%ldm%02lds", s / 60, s % 60);
-  else std::snprintf(buf, sizeof buf, "%lds", s);
-  return buf;
-}
-
 // Progress: an updating bar on a TTY, one plain line per boundary otherwise.
 class ProgressView {
  public:
@@ -342,6 +332,16 @@ System start_system(const Config& cfg, Packing p) {
 }
 
 }  // namespace
+
+std::string format_duration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const long s = std::lround(seconds);
+  char buf[32];
+  if (s >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm", s / 3600, (s % 3600) / 60);
+  else if (s >= 60) std::snprintf(buf, sizeof buf, "%ldm%02lds", s / 60, s % 60);
+  else std::snprintf(buf, sizeof buf, "%lds", s);
+  return buf;
+}
 
 // Past a file-size limit (ulimit -f) a write should fail with EFBIG and take the ordinary
 // failure path (exit 1, last checkpoint kept) instead of SIGXFSZ killing the process.

@@ -25,6 +25,9 @@ class UsageError : public std::runtime_error {
 // Exit codes: 0 done (or stopped by --max-cycles), 1 run failure (last good checkpoint kept).
 // Bad input throws ConfigError / PackingError / UsageError / ckpt::CheckpointError (exit 2).
 int run_new(const Config& cfg, const std::filesystem::path& run_dir, const RunOptions& opt);
+
+// A duration for progress lines: "42s", "3m05s", "2h10m"; "?" if not finite or negative.
+std::string format_duration(double seconds);
 int resume_run(const std::filesystem::path& run_dir, const RunOptions& opt);
 
 }  // namespace gs

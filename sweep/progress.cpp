@@ -1,20 +1,12 @@
 #include "sweep/progress.hpp"
 
+#include "sim/runner.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <string>
 
 namespace gs::sweep {
-
-std::string format_duration(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "?";
-  const long s = std::lround(seconds);
-  char buf[32];
-  if (s >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm", s / 3600, (s % 3600) / 60);
-  else if (s >= 60) std::snprintf(buf, sizeof buf, "%ldm%02lds", s / 60, s % 60);
-  else std::snprintf(buf, sizeof buf, "%lds", s);
-  return buf;
-}
 
 SweepProgress::SweepProgress(const Design& d, const std::filesystem::path& dir, int workers,
                              const std::vector<std::int64_t>& which)

@@ -30,6 +30,4 @@ class SweepProgress {
   std::chrono::steady_clock::time_point start_;
 };
 
-std::string format_duration(double seconds);
-
 }  // namespace gs::sweep

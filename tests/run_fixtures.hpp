@@ -8,8 +8,19 @@
 
 #include "checkpoints/checkpoint.hpp"
 #include "sim/config.hpp"
+#include "sim/runner.hpp"
 
 namespace gs::test {
+
+// Run options for tests: no progress output, `threads` threads, optionally stopping as if
+// killed after cycle `stop_after`.
+inline RunOptions quiet(int threads = 1, std::int64_t stop_after = -1) {
+  RunOptions o;
+  o.threads = threads;
+  o.stop_after_cycle = stop_after;
+  o.progress = false;
+  return o;
+}
 
 // About 100 grains that compact in ~0.2 M steps and cycle in ~15 k steps: the whole protocol
 // in a couple of seconds. Faster loading (I = 1e-2) than the paper default, which is fine for

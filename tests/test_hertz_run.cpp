@@ -15,13 +15,7 @@ namespace fs = std::filesystem;
 namespace gs {
 namespace {
 
-RunOptions quiet(int threads = 1, std::int64_t stop_after = -1) {
-  RunOptions o;
-  o.threads = threads;
-  o.stop_after_cycle = stop_after;
-  o.progress = false;
-  return o;
-}
+using test::quiet;
 
 Config hertz_config() {
   Config c = test::small_run_config(40);

@@ -18,12 +18,7 @@ using namespace gs;
 
 namespace {
 
-RunOptions quiet() {
-  RunOptions o;
-  o.threads = 1;
-  o.progress = false;
-  return o;
-}
+using test::quiet;
 
 Config steered_config() {
   Config c = test::small_run_config();

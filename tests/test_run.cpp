@@ -17,13 +17,7 @@ using namespace gs;
 
 namespace {
 
-RunOptions quiet(int threads = 1, std::int64_t stop_after = -1) {
-  RunOptions o;
-  o.threads = threads;
-  o.stop_after_cycle = stop_after;
-  o.progress = false;
-  return o;
-}
+using test::quiet;
 
 std::vector<std::string> event_types(const fs::path& run) {
   std::vector<std::string> t;
