@@ -1,5 +1,6 @@
 #include "checkpoints/fault.hpp"
 
+#include <atomic>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
@@ -12,20 +13,20 @@ namespace {
 
 struct Fault {
   std::string name;
-  long remaining = 0;  // passes left before the fault fires; 0 = disabled
+  // Passes left before the fault fires; 0 = disabled. Atomic: the checkpoint writer thread
+  // passes checkpoint.tmp_written while the main thread passes the others.
+  std::atomic<long> remaining = 0;
 };
 
+Fault read_configuration() {
+  const char* spec = std::getenv("GS_FAULT");
+  const char* colon = spec ? std::strrchr(spec, ':') : nullptr;
+  if (!colon) return Fault{};
+  return Fault{std::string(spec, colon), std::strtol(colon + 1, nullptr, 10)};
+}
+
 Fault& configured() {
-  static Fault f = [] {
-    Fault x;
-    const char* spec = std::getenv("GS_FAULT");
-    if (!spec) return x;
-    const char* colon = std::strrchr(spec, ':');
-    if (!colon) return x;
-    x.name.assign(spec, colon);
-    x.remaining = std::strtol(colon + 1, nullptr, 10);
-    return x;
-  }();
+  static Fault f = read_configuration();  // a prvalue: no copy of the atomic
   return f;
 }
 
@@ -33,8 +34,8 @@ Fault& configured() {
 
 bool fault_point(const char* name) {
   Fault& f = configured();
-  if (f.remaining <= 0 || f.name != name) return false;
-  return --f.remaining == 0;
+  if (f.name != name || f.remaining.load() <= 0) return false;
+  return f.remaining.fetch_sub(1) == 1;
 }
 
 void die() {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <future>
 #include <optional>
 #include <iostream>
 #include <sstream>
@@ -15,7 +16,7 @@
 #include "checkpoints/checkpoint.hpp"
 #include "checkpoints/fault.hpp"
 #include "checkpoints/journal.hpp"
-#include "checkpoints/xdmf.hpp"
+#include "checkpoints/persist.hpp"
 #include "gs/version.hpp"
 #include "sim/generate.hpp"
 #include "sim/lammps.hpp"
@@ -141,7 +142,10 @@ class Driver {
   int loop(System& s, Protocol& proto) {
     const std::int64_t start_step = s.step;
     const auto loop_start = std::chrono::steady_clock::now();
-    const auto progress = [&](const Progress& p) { view_.update(p, start_step); };
+    const auto progress = [&](const Progress& p) {
+      view_.update(p, start_step);
+      poll();
+    };
     try {
       while (!proto.finished()) {
         // ETA: the last cycle's length once one exists (the inertial rate control makes it
@@ -149,6 +153,8 @@ class Driver {
         view_.set_steps_per_cycle(last_cycle_steps_ > 0 ? last_cycle_steps_
                                                         : 2.0 * static_cast<double>(proto.state().branch_steps));
         BoundaryReport r = proto.advance(s, progress);
+        // The previous checkpoint's events go first: the journal stays in protocol order.
+        if (const int rc = settle(); rc != 0) return rc;
         if (r.kind == Boundary::CycleCompleted)
           for (const auto& e : r.events)
             if (e.type == "cycle_completed") last_cycle_steps_ = number(e, "steps");
@@ -160,31 +166,15 @@ class Driver {
         // run continues from exactly the list an uninterrupted one has.
         build_neighbors(s);
         const std::int64_t cycle = proto.state().cycle;
+        const bool finished = r.finished;
+        const bool stop = opt_.stop_after_cycle >= 0 && cycle >= opt_.stop_after_cycle;
         const std::string name = checkpoint_name(cycle);
-        const fs::path file = dir_ / "checkpoints" / name;
         const auto persist0 = std::chrono::steady_clock::now();
         proto.state().rng_state = rng_state_;
-        ckpt::Checkpoint c = make_checkpoint(s, proto.state(), proto.record(), info_);
-        const auto t0 = std::chrono::steady_clock::now();
-        std::string digest;
-        double write_s = 0;
-        try {
-          ckpt::write_atomic(c, file);
-          write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-          const ckpt::Checkpoint written = ckpt::read(file);  // what is on disk reads back and verifies
-          ckpt::write_xdmf(written, file, fs::path(file).replace_extension(".xmf"));
-          digest = std::get<std::string>(written.root.at("state_digest"));
-        } catch (const std::exception& err) {
-          return storage_failure(s, "cannot write checkpoint " + file.string() + ": " + err.what());
-        }
-        if (ckpt::fault_point("checkpoint.renamed")) ckpt::die();
-        ckpt::Event& main_event = boundary_event(r);
-        main_event.with("checkpoint", "checkpoints/" + name).with("digest", digest)
-            .with("write_seconds", write_s).with("bytes", static_cast<std::int64_t>(fs::file_size(file)));
-        for (auto& e : r.events) journal_.append(e);
+        start_checkpoint(make_checkpoint(s, proto.state(), proto.record(), info_), std::move(r), name, s.step);
         persist_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - persist0).count();
-        report(r.kind, main_event, name);
-        if (r.finished) {
+        if (finished) {
+          if (const int rc = settle(); rc != 0) return rc;
           ckpt::Event fin = make_event("run_finished");
           fin.with("reason", proto.state().finish_reason).with("cycles", cycle).with("step", s.step)
               .with("checkpoint", "checkpoints/" + name);
@@ -194,11 +184,12 @@ class Driver {
                      "; checkpoints in " + (dir_ / "checkpoints").string());
           return 0;
         }
-        if (opt_.stop_after_cycle >= 0 && cycle >= opt_.stop_after_cycle) {
-          ckpt::Event stop = make_event("run_stopped");
-          stop.with("reason", std::string("--max-cycles")).with("cycle", cycle).with("step", s.step);
-          with_timing(stop, proto, loop_start);
-          journal_.append(stop);
+        if (stop) {
+          if (const int rc = settle(); rc != 0) return rc;
+          ckpt::Event stop_event = make_event("run_stopped");
+          stop_event.with("reason", std::string("--max-cycles")).with("cycle", cycle).with("step", s.step);
+          with_timing(stop_event, proto, loop_start);
+          journal_.append(stop_event);
           view_.line("stopped after cycle " + std::to_string(cycle) + " (--max-cycles); continue with: granular-sim resume " +
                      dir_.string());
           return 0;
@@ -206,6 +197,7 @@ class Driver {
         proto.record() = CycleRecord{};
       }
     } catch (const NumericalFailure& f) {
+      if (const int rc = settle(); rc != 0) return rc;  // the last good checkpoint is journaled first
       ckpt::Event e = make_event("run_failed");
       e.with("step", f.step).with("reason", std::string(f.what()));
       journal_.append(e);
@@ -213,29 +205,101 @@ class Driver {
                 << "\n  the last good checkpoint is kept in " << (dir_ / "checkpoints").string() << "\n";
       return 1;
     }
-    return 0;
+    return settle();
   }
 
   void set_rng_state(std::string s) { rng_state_ = std::move(s); }
 
  private:
+  // A checkpoint on its way to disk. The boundary's state is copied into a Checkpoint (the
+  // run waits only for this copy), and a second thread writes it, fsyncs it, reads it back and
+  // writes its XDMF sidecar while the run goes on; its events are journaled once that is done
+  // (poll, from the next sample on) or before the journal takes any later event (settle).
+  // That keeps the contract: a checkpoint's event is journaled only once the file is durable
+  // and verified, and every later event comes after it. A crash in between leaves a verified
+  // file without its event, which resume adopts (checkpoint_adopted), or a PATH.tmp, which it
+  // ignores. Only that thread calls HDF5 while a checkpoint is pending (Debian's serial HDF5
+  // is not built thread-safe); the run's own thread does not call it between boundaries.
+  struct Outcome {
+    ckpt::WriteReceipt receipt;
+    std::string error;  // empty on success
+  };
+  struct Pending {
+    BoundaryReport report;
+    std::string name;
+    fs::path file;
+    std::int64_t step = 0;
+    std::future<Outcome> future;
+    std::optional<Outcome> outcome;  // once collected
+  };
+
+  void start_checkpoint(ckpt::Checkpoint c, BoundaryReport r, const std::string& name, std::int64_t step) {
+    pending_.emplace();
+    pending_->report = std::move(r);
+    pending_->name = name;
+    pending_->file = dir_ / "checkpoints" / name;
+    pending_->step = step;
+    pending_->future = std::async(std::launch::async, [c = std::move(c), file = pending_->file]() mutable {
+      try {
+        return Outcome{ckpt::write_verified(std::move(c), file), {}};
+      } catch (const std::exception& err) {
+        return Outcome{{}, err.what()};
+      }
+    });
+  }
+
+  // Called with every sample's progress: journals the pending checkpoint as soon as its writer
+  // is done, so that its line appears when the file is safe, not at the next boundary. A failed
+  // write is left for settle(), after the protocol's advance, which ends the run.
+  void poll() {
+    if (!pending_) return;
+    if (!pending_->outcome) {
+      if (pending_->future.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+      pending_->outcome = pending_->future.get();
+    }
+    if (pending_->outcome->error.empty()) settle();
+  }
+
+  // Waits for the pending checkpoint, if any, and journals its boundary's events. Returns the
+  // exit code of a storage failure (1), else 0.
+  int settle() {
+    if (!pending_) return 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    Pending p = std::move(*pending_);
+    pending_.reset();
+    const Outcome o = p.outcome ? std::move(*p.outcome) : p.future.get();
+    if (!o.error.empty())
+      return storage_failure(p.step, "cannot write checkpoint " + p.file.string() + ": " + o.error);
+    background_seconds_ += o.receipt.seconds;
+    if (ckpt::fault_point("checkpoint.renamed")) ckpt::die();
+    ckpt::Event& main_event = boundary_event(p.report);
+    main_event.with("checkpoint", "checkpoints/" + p.name).with("digest", o.receipt.digest)
+        .with("write_seconds", o.receipt.write_seconds).with("bytes", o.receipt.bytes);
+    for (auto& e : p.report.events) journal_.append(e);
+    persist_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    report(p.report.kind, main_event, p.name);
+    return 0;
+  }
+
   // Where this process's time went (informational, like wall_time: never in a checkpoint):
-  // the whole loop, the samples (stress, porosity, Z, energy), and the persistence of each
-  // boundary (checkpoint build, write, read-back verification, XDMF, journal).
+  // the whole loop, the samples (stress, porosity, Z, energy), the run's own time at its
+  // checkpoint boundaries (copying the state, waiting for the writer, the journal), and the
+  // writer thread's time (write, fsync, read-back, XDMF), which overlaps the run.
   void with_timing(ckpt::Event& e, const Protocol& proto, std::chrono::steady_clock::time_point start) const {
     const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     e.with("seconds", total)
         .with("sampling_seconds", proto.sampling_seconds())
         .with("checkpoint_seconds", persist_seconds_)
+        .with("checkpoint_thread_seconds", background_seconds_)
         .with("overhead_fraction", total > 0 ? (proto.sampling_seconds() + persist_seconds_) / total : 0.0);
   }
 
   // A checkpoint that cannot be written (disk full, read-only directory) ends the run with
   // exit code 1; the previous checkpoint and the journal stay valid, so the run can resume.
-  int storage_failure(const System& s, const std::string& what) {
+  int storage_failure(std::int64_t step, const std::string& what) {
     try {
       ckpt::Event e = make_event("run_failed");
-      e.with("step", s.step).with("reason", what);
+      e.with("step", step).with("reason", what);
       journal_.append(e);
     } catch (const std::exception&) {
       // The journal may sit on the same full disk: the message below still tells the user.
@@ -278,7 +342,9 @@ class Driver {
   ckpt::Journal journal_;
   ProgressView view_;
   double last_cycle_steps_ = 0;  // steps of the last completed cycle (ETA)
-  double persist_seconds_ = 0;   // checkpoints and journal at boundaries, this process
+  double persist_seconds_ = 0;     // the run's time at checkpoint boundaries, this process
+  double background_seconds_ = 0;  // the writer thread's time, overlapping the run
+  std::optional<Pending> pending_;  // the checkpoint being written, if any
   std::string rng_state_;
 };
 

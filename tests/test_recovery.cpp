@@ -135,6 +135,39 @@ TEST_F(Recovery, JournalWithACutLastLineStillResumes) {
   fs::remove_all(run);
 }
 
+// A checkpoint that is not the run's last is written by a second thread while the run goes
+// on (sim/runner.cpp). Its failure must still end the run with exit 1 before the journal
+// takes any later event (the next cycle's peak), and the run must resume from the checkpoint
+// before it to the same end.
+TEST_F(Recovery, AFailedBackgroundWriteEndsTheRunBeforeAnyLaterEvent) {
+  const fs::path run = copy("background-failure");
+  const fs::path dir = run / "checkpoints";
+  fs::remove(dir / "cycle-0002.h5");  // resume starts from cycle 1, so cycle 2 is written again
+  fs::remove(dir / "cycle-0002.xmf");
+  fs::create_directory(dir / "cycle-0002.h5.tmp");  // in the way of its temporary file
+  EXPECT_EQ(resume_run(run, quiet()), 1);
+  const auto j = ckpt::read_journal(run / "journal.jsonl");
+  ASSERT_GE(j.events.size(), 2u);
+  const ckpt::Event& last = j.events.back();
+  EXPECT_EQ(last.type, "run_failed");
+  EXPECT_NE(std::get<std::string>(*last.find("reason")).find("cycle-0002.h5"), std::string::npos);
+  // After the resume: cycle 2's peak, then the failure. No cycle_completed for the checkpoint
+  // that was never written, nothing of cycle 3 (its peak comes half a cycle after the failed
+  // boundary, while the writer had long finished).
+  std::size_t resumed = 0;
+  for (std::size_t k = 0; k < j.events.size(); ++k)
+    if (j.events[k].type == "run_resumed") resumed = k;
+  ASSERT_GT(resumed, 0u);
+  std::vector<std::string> after;
+  for (std::size_t k = resumed + 1; k < j.events.size(); ++k) after.push_back(j.events[k].type);
+  EXPECT_EQ(after, (std::vector<std::string>{"cycle_peak", "run_failed"}));
+  EXPECT_FALSE(fs::exists(dir / "cycle-0002.h5"));
+  fs::remove(dir / "cycle-0002.h5.tmp");
+  ASSERT_EQ(resume_run(run, quiet()), 0);
+  EXPECT_EQ(test::checkpoint_digests(run), test::checkpoint_digests(*reference_));
+  fs::remove_all(run);
+}
+
 TEST_F(Recovery, AFailedCheckpointWriteEndsWithExitOneAndTheRunStaysResumable) {
   const fs::path run = copy("readonly");
   const fs::path dir = run / "checkpoints";

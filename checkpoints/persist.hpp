@@ -1,0 +1,27 @@
+#pragma once
+// One checkpoint boundary's disk work, as one call: the atomic write, the read-back that
+// proves what is on disk verifies, and the XDMF sidecar. Self-contained (it owns its copy of
+// the checkpoint and touches nothing else), so the runner can run it on a second thread
+// while the simulation goes on (sim/runner.cpp, docs/CHECKPOINT.md "Writing in the
+// background").
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "checkpoints/checkpoint.hpp"
+
+namespace gs::ckpt {
+
+struct WriteReceipt {
+  std::string digest;          // state_digest of the file as read back
+  std::int64_t bytes = 0;      // its size on disk
+  double write_seconds = 0;    // write_atomic (HDF5, seal, fsync of file and directory)
+  double seconds = 0;          // the whole call, read-back and sidecar included
+};
+
+// write_atomic(c, h5), then read(h5) and write_xdmf beside it (same stem, .xmf). Throws
+// CheckpointError (or std::exception from the file system) naming the file; on failure an
+// existing file at h5 is untouched unless the read-back failed after the rename.
+WriteReceipt write_verified(Checkpoint c, const std::filesystem::path& h5);
+
+}  // namespace gs::ckpt
