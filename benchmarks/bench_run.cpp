@@ -3,14 +3,16 @@
 // same number of steps), so that scripts/bench can run both side by side.
 //
 //   build/benchmarks/bench_run CHECKPOINT [--steps N] [--threads T] [--wall-speed V]
-//                              [--friction MU] [--tile K] [--order random|z] [--json]
+//                              [--friction MU] [--tile K] [--order random|z] [--batch B] [--json]
 //
 // Both walls close at V [m/s] (default 0.05, as in bench_step and the peer benchmarks) with
 // friction MU (default: the checkpoint's contact.friction). --tile K replicates the packing K
 // times along x in memory (LAMMPS: replicate K 1 1); the copies start without contact history,
 // like LAMMPS after read_data. --order renumbers the grains first (history kept): random (a
 // fixed shuffle: what an unsorted large packing gives) or z (sim/generate.hpp's Z order, as a
-// new run sorts its packing). Only the step loop is timed (LAMMPS's "Loop time" likewise).
+// new run sorts its packing). --batch B advances B steps per call (gs::advance_steps, as the
+// protocol does between samples; default 500); --batch 1 is one gs::advance per step. Only
+// the step loop is timed (LAMMPS's "Loop time" likewise).
 // Prints the grain-steps per second and, in this project's conventions (compression
 // positive), the wall loads and the stress with and without the walls' part.
 #include <algorithm>
@@ -35,11 +37,13 @@ namespace {
 
 constexpr const char* kUsage =
     "bench_run CHECKPOINT [--steps N] [--threads T] [--wall-speed V] [--friction MU] [--tile K]\n"
-    "          [--order random|z] [--json]\n"
+    "          [--order random|z] [--batch B] [--json]\n"
     "Times N velocity-Verlet steps of a checkpoint's state with both walls closing at V m/s (default\n"
     "0.05) and prints grain-steps/s, the wall loads [N/m] and the stress [Pa] at the end. --tile K\n"
     "replicates the packing K times along x (as LAMMPS's replicate K 1 1). --order renumbers the grains\n"
-    "first: random (a fixed shuffle) or z (Z order, as a new run sorts its packing). --json: one JSON line.\n";
+    "first: random (a fixed shuffle) or z (Z order, as a new run sorts its packing). --batch B: steps per\n"
+    "call of the step loop (default 500, as between a run's samples; 1: one call per step, the same bits).\n"
+    "--json: one JSON line.\n";
 
 // The same state with row r holding old row order[r]; the contact history follows its grains
 // (a pair that turns round, i > j, keeps fn, ft and the spring: n and t both flip).
@@ -142,6 +146,7 @@ int main(int argc, char** argv) {
   std::string checkpoint, order;
   long long steps = 1000;
   int threads = 1, tile = 1;
+  long long batch = 500;
   double wall_speed = 0.05, friction = -1.0;
   bool json = false;
   for (int a = 1; a < argc; ++a) {
@@ -162,6 +167,7 @@ int main(int argc, char** argv) {
     else if (arg == "--wall-speed") wall_speed = std::atof(value());
     else if (arg == "--friction") friction = std::atof(value());
     else if (arg == "--order") order = value();
+    else if (arg == "--batch") batch = std::atoll(value());
     else if (arg == "--json") json = true;
     else if (!arg.empty() && arg[0] != '-' && checkpoint.empty()) checkpoint = arg;
     else {
@@ -169,7 +175,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (checkpoint.empty() || steps < 0 || threads < 1 || tile < 1) {
+  if (checkpoint.empty() || steps < 0 || threads < 1 || tile < 1 || batch < 1) {
     std::cerr << kUsage;
     return 2;
   }
@@ -215,10 +221,18 @@ int main(int argc, char** argv) {
   };
   const double cpu0 = cpu_now();
   const auto t0 = std::chrono::steady_clock::now();
-  for (long long k = 1; k <= steps; ++k) {
+  std::vector<gs::WallTarget> targets;
+  for (long long k0 = 1; k0 <= steps; k0 += batch) {
     // Prescribed walls, y(t) = y0 -+ V t with t = k dt (the LAMMPS script's region motion).
-    const double shift = wall_speed * (static_cast<double>(k) * dt);
-    gs::advance(s, yb0 + shift, yt0 - shift);
+    targets.clear();
+    for (long long k = k0; k < k0 + batch && k <= steps; ++k) {
+      const double shift = wall_speed * (static_cast<double>(k) * dt);
+      targets.push_back({yb0 + shift, yt0 - shift});
+    }
+    if (batch == 1)
+      gs::advance(s, targets[0].y_bottom, targets[0].y_top);
+    else
+      gs::advance_steps(s, targets);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu_seconds = cpu_now() - cpu0;

@@ -112,7 +112,7 @@ GS_KERNEL void pair_chunk(const std::int32_t* __restrict I, const std::int32_t* 
                           const double* __restrict VY, const double* __restrict RW, const double* __restrict RSUM,
                           const double* __restrict CRIT, double* __restrict SPRING, double* __restrict FN,
                           double* __restrict FT, double* __restrict OV, const PairLaw k, std::size_t p0, std::size_t p1,
-                          double* __restrict bfx, double* __restrict bfy, double* __restrict bft) {
+                          double* __restrict bfx, double* __restrict bfy, double* __restrict bft, bool store_forces) {
   const double W = k.width;
   const double kn = k.kn, kt = k.kt, mu = k.mu, dt = k.dt, inv_kt = 1.0 / k.kt;
   const double gn0 = k.gamma_n0, gt0 = k.gamma_t0, tfrac = k.tfrac;
@@ -146,9 +146,11 @@ GS_KERNEL void pair_chunk(const std::int32_t* __restrict I, const std::int32_t* 
     ft = touching ? ft : 0.0;
     s = touching ? s : 0.0;
     SPRING[p] = s;
-    FN[p] = fn;
-    FT[p] = ft;
     OV[p] = ov;
+    if (store_forces) {  // loop-invariant: the compiler makes two loops
+      FN[p] = fn;
+      FT[p] = ft;
+    }
     // pair_fx / pair_fy (system.hpp): the same expressions.
     bfx[q] = fn * nx + ft * -ny;
     bfy[q] = fn * ny + ft * nx;
@@ -204,9 +206,46 @@ GS_KERNEL void half_kick(double* __restrict vx, double* __restrict vy, double* _
   }
 }
 
+// Grains [k0, k1) between two steps of a batch (advance_steps): the second half kick of one
+// step and the first half kick and drift of the next, in one pass. The same operations in the
+// same order as half_kick followed by kick_and_drift's kernel (sim/system.cpp), so the same
+// bits; what goes is the second pass over eight arrays of the tile. Returns whether some grain
+// moved more than skin/2 since the last rebuild (the skin criterion of needs_rebuild).
+GS_KERNEL bool kick_kick_drift(double* __restrict x, double* __restrict y, double* __restrict vx, double* __restrict vy,
+                               double* __restrict om, const double* __restrict fx, const double* __restrict fy,
+                               const double* __restrict tq, const double* __restrict m, const double* __restrict in,
+                               const double* __restrict r, double* __restrict rw, const double* __restrict x_ref,
+                               const double* __restrict y_ref, std::size_t k0, std::size_t k1, double dt, double W,
+                               double limit) {
+  const double half = 0.5 * dt, hw = 0.5 * W;
+  int moved = 0;
+  for (std::size_t k = k0; k < k1; ++k) {
+    const double ax = half * fx[k] / m[k], ay = half * fy[k] / m[k], aw = half * tq[k] / in[k];
+    const double u = (vx[k] + ax) + ax;  // end of this step, then half of the next
+    const double v = (vy[k] + ay) + ay;
+    const double w = (om[k] + aw) + aw;
+    vx[k] = u;
+    vy[k] = v;
+    om[k] = w;
+    rw[k] = r[k] * w;
+    double xn = x[k] + dt * u;
+    xn = xn < 0.0 ? xn + W : xn;
+    xn = xn >= W ? xn - W : xn;  // also catches -tiny + W rounding up to W
+    const double yn = y[k] + dt * v;
+    x[k] = xn;
+    y[k] = yn;
+    double dx = xn - x_ref[k];  // minimum image, as in needs_rebuild
+    dx = dx > hw ? dx - W : dx;
+    dx = dx < -hw ? dx + W : dx;
+    const double dy = yn - y_ref[k];
+    moved |= dx * dx + dy * dy > limit;
+  }
+  return moved != 0;
+}
+
 // Phase A of tile t: its pairs' forces, and the sums over the pairs inside the tile.
 template <class Law>
-void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t t) {
+void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t t, bool store_forces) {
   Grains& g = s.grains;
   const StepPlan& plan = s.plan;
   const std::size_t k0 = t * plan.tile, k1 = std::min(g.size(), k0 + plan.tile);
@@ -230,7 +269,7 @@ void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t 
     if constexpr (std::is_same_v<Law, LinearLaw>) {
       pair_chunk(I, J, g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), s.r_omega.data(), pl.rsum.data(), pl.crit.data(),
                  pl.spring.data(), pl.fn.data(), pl.ft.data(), pl.overlap.data(),
-                 pair_law, p0, p1, bfx, bfy, bft);
+                 pair_law, p0, p1, bfx, bfy, bft, store_forces);
     } else {
       pair_chunk_hertz(s, law, p0, p1, bfx, bfy, bft);
     }
@@ -245,8 +284,9 @@ void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t 
         const std::int32_t b = J[p];
         const std::size_t q = p - p0;
         if (b >= end) {  // shared with a later tile: its force waits for phase B
-          cross_force[2 * slot] = bfx[q];
-          cross_force[2 * slot + 1] = bfy[q];
+          cross_force[3 * slot] = bfx[q];
+          cross_force[3 * slot + 1] = bfy[q];
+          cross_force[3 * slot + 2] = bft[q];
           ++slot;
           continue;
         }
@@ -264,9 +304,12 @@ void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t 
   }
 }
 
-// Phase B of tile t: shared pairs, walls, background drag, and (kick) the second half kick.
+// Phase B of tile t: shared pairs, walls, background drag, then what `finish` asks for (the
+// second half kick, or that and the next step's first half kick and drift). Reads only the
+// tile's own grains and the pair slots of phase A, so moving the tile's grains here is safe.
+// Returns the skin criterion of the moved grains (KickDrift), else false.
 template <class Law>
-void tile_finish(System& s, const Law& law, std::size_t t, bool kick) {
+bool tile_finish(System& s, const Law& law, std::size_t t, Finish finish) {
   Grains& g = s.grains;
   const PairList& pl = s.pairs;
   const StepPlan& plan = s.plan;
@@ -279,7 +322,7 @@ void tile_finish(System& s, const Law& law, std::size_t t, bool kick) {
     const auto k = static_cast<std::size_t>((e & 1) ? pl.j[p] : pl.i[p]);
     // The force phase A's kernel computed (pair_fx, pair_fy of the pair).
     const auto slot = static_cast<std::size_t>(plan.cross_slot[static_cast<std::size_t>(q)]);
-    const double fx = s.cross_force[2 * slot], fy = s.cross_force[2 * slot + 1];
+    const double fx = s.cross_force[3 * slot], fy = s.cross_force[3 * slot + 1], ft = s.cross_force[3 * slot + 2];
     if (e & 1) {  // this grain is j: opposite force
       g.fx[k] -= fx;
       g.fy[k] -= fy;
@@ -287,7 +330,7 @@ void tile_finish(System& s, const Law& law, std::size_t t, bool kick) {
       g.fx[k] += fx;
       g.fy[k] += fy;
     }
-    g.torque[k] -= g.radius[k] * pl.ft[p];
+    g.torque[k] -= g.radius[k] * ft;
   }
   const double yb = s.walls.y_bottom, yt = s.walls.y_top;
   const double vb = s.walls.v_bottom, vt = s.walls.v_top;
@@ -317,9 +360,14 @@ void tile_finish(System& s, const Law& law, std::size_t t, bool kick) {
       g.torque[k] -= md.background * g.inertia[k] * g.omega[k];
     }
   }
-  if (kick)
+  if (finish == Finish::HalfKick)
     half_kick(g.vx.data(), g.vy.data(), g.omega.data(), g.fx.data(), g.fy.data(), g.torque.data(), g.mass.data(),
               g.inertia.data(), k0, k1, 0.5 * md.dt);
+  if (finish != Finish::KickDrift) return false;
+  const double half_skin = 0.5 * md.skin;
+  return kick_kick_drift(g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), g.omega.data(), g.fx.data(), g.fy.data(),
+                         g.torque.data(), g.mass.data(), g.inertia.data(), g.radius.data(), s.r_omega.data(),
+                         s.x_ref.data(), s.y_ref.data(), k0, k1, md.dt, s.walls.width, half_skin * half_skin);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -453,29 +501,33 @@ void forces_held(System& s, SpringRates* rates) {
 }
 
 template <class Law>
-void verlet_forces_with(System& s, const Law& law, bool kick) {
+bool verlet_forces_with(System& s, const Law& law, Finish finish) {
   const Model& md = s.model;
   const PairLaw pair_law{s.walls.width, md.kn, md.kt, s.mu, md.dt, md.gamma_n0, md.gamma_t0, md.tfrac};
   const std::size_t tiles = s.plan.tiles(), n = s.grains.size();
-  parallel_tiles(tiles, n, [&](std::size_t t) { tile_pairs(s, law, pair_law, t); });
-  parallel_tiles(tiles, n, [&](std::size_t t) { tile_finish(s, law, t, kick); });
+  const bool store_forces = finish != Finish::KickDrift;
+  parallel_tiles(tiles, n, [&](std::size_t t) { tile_pairs(s, law, pair_law, t, store_forces); });
+  std::vector<char> moved(tiles, 0);
+  parallel_tiles(tiles, n, [&](std::size_t t) { moved[t] = tile_finish(s, law, t, finish); });
+  return std::find(moved.begin(), moved.end(), 1) != moved.end();
 }
 
 }  // namespace
 
-void verlet_forces(System& s, bool kick) {
+bool verlet_forces(System& s, Finish finish) {
   const Model& m = s.model;
+  if (finish == Finish::KickDrift && (s.x_ref.size() != s.grains.size() || s.r_omega.size() != s.grains.size()))
+    throw std::logic_error("verlet_forces: KickDrift needs a built neighbour list and r_omega (advance_steps)");
   if (m.law == ContactLawKind::HertzMindlin)
-    verlet_forces_with(s, HertzMindlinLaw{m.young_eff, m.shear_eff, s.mu, m.hertz_eta, m.gamma_n0, m.gamma_t0, m.tfrac}, kick);
-  else
-    verlet_forces_with(s, LinearLaw{m.kn, m.kt, s.mu}, kick);
+    return verlet_forces_with(s, HertzMindlinLaw{m.young_eff, m.shear_eff, s.mu, m.hertz_eta, m.gamma_n0, m.gamma_t0, m.tfrac}, finish);
+  return verlet_forces_with(s, LinearLaw{m.kn, m.kt, s.mu}, finish);
 }
 
 void compute_forces(System& s) {
   const Grains& g = s.grains;
   s.r_omega.resize(g.size());
   for (std::size_t k = 0; k < g.size(); ++k) s.r_omega[k] = g.radius[k] * g.omega[k];
-  verlet_forces(s, false);
+  verlet_forces(s, Finish::None);
 }
 
 // The rate form exists for the linear law only (config refuses the ODE integrators with

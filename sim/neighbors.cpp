@@ -182,7 +182,7 @@ StepPlan make_step_plan(System& s, std::size_t tile) {
       ++plan.cross_slot_start[tile_of(pl.i[p]) + 1];
     }
   std::partial_sum(plan.cross_slot_start.begin(), plan.cross_slot_start.end(), plan.cross_slot_start.begin());
-  s.cross_force.assign(2 * static_cast<std::size_t>(slot), 0.0);
+  s.cross_force.assign(3 * static_cast<std::size_t>(slot), 0.0);
 
   // Wall candidates: grains within one skin of a wall. Until the next rebuild no grain moves
   // more than skin/2 and no wall more than skin/2 (advance's criterion), so no other grain

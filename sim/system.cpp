@@ -99,21 +99,49 @@ bool kick_and_drift(System& s) {
   return rebuild || std::find(moved.begin(), moved.end(), 1) != moved.end();
 }
 
-void advance(System& s, double y_bottom_next, double y_top_next) {
+namespace {
+
+// The walls move at constant velocity to their positions at the end of the step.
+void move_walls(System& s, WallTarget w) {
   const double dt = s.model.dt;
+  s.walls.v_bottom = (w.y_bottom - s.walls.y_bottom) / dt;
+  s.walls.v_top = (w.y_top - s.walls.y_top) / dt;
+  s.walls.y_bottom = w.y_bottom;
+  s.walls.y_top = w.y_top;
+}
+
+void end_step(System& s) {
+  ++s.step;
+  s.time = static_cast<double>(s.step) * s.model.dt;
+}
+
+}  // namespace
+
+void advance(System& s, double y_bottom_next, double y_top_next) {
   // Half kick with the forces at t, then drift to t + dt.
   const bool rebuild = kick_and_drift(s);
-  s.walls.v_bottom = (y_bottom_next - s.walls.y_bottom) / dt;
-  s.walls.v_top = (y_top_next - s.walls.y_top) / dt;
-  s.walls.y_bottom = y_bottom_next;
-  s.walls.y_top = y_top_next;
-
+  move_walls(s, {y_bottom_next, y_top_next});
   // The wall candidates hold while no wall moved more than skin/2 either.
   if (rebuild || walls_moved(s)) build_neighbors(s);
   // Forces at t + dt and the second half kick with them.
-  verlet_forces(s, true);
-  ++s.step;
-  s.time = static_cast<double>(s.step) * dt;
+  verlet_forces(s, Finish::HalfKick);
+  end_step(s);
+}
+
+void advance_steps(System& s, std::span<const WallTarget> targets) {
+  if (targets.empty()) return;
+  bool rebuild = kick_and_drift(s);
+  for (std::size_t k = 0; k < targets.size(); ++k) {
+    move_walls(s, targets[k]);
+    if (rebuild || walls_moved(s)) build_neighbors(s);
+    const bool last = k + 1 == targets.size();
+    // The same precondition as kick_and_drift's (a list that covers every grain), which a
+    // build just established.
+    const std::size_t n = s.grains.size();
+    rebuild = verlet_forces(s, last ? Finish::HalfKick : Finish::KickDrift) || s.x_ref.size() != n ||
+              s.plan.tiles() * s.plan.tile < n;
+    end_step(s);
+  }
 }
 
 void set_threads(int n) {

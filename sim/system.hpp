@@ -4,6 +4,7 @@
 // half kick, drift, neighbours, contact forces, half kick (sim/system.cpp).
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "sim/model.hpp"
@@ -94,8 +95,10 @@ struct System {
   // r omega of every grain [m/s], for the pair kernel (written by kick_and_drift and by
   // compute_forces: one array gathered per pair instead of two).
   std::vector<double> r_omega;
-  // The force on i (fx, fy) of each pair shared by two tiles (slot k at 2k, 2k + 1): phase A
-  // computes it, phase B adds it to both grains (StepPlan::cross_slot).
+  // The force on i (fx, fy) and the tangential force ft of each pair shared by two tiles (slot
+  // k at 3k, 3k + 1, 3k + 2): phase A computes them, phase B adds them to both grains
+  // (StepPlan::cross_slot). Phase B reads ft here, not in PairList::ft, which a step inside a
+  // batch does not write (Finish::KickDrift).
   std::vector<double> cross_force;
   std::int64_t rebuilds = 0;
 };
@@ -133,8 +136,15 @@ std::size_t& tile_grains();
 // Contact forces, wall forces and background damping at the current positions and velocities.
 // Velocity Verlet's form: each tangential spring first advances by vt dt (contact_law.hpp).
 void compute_forces(System& s);
-// The same, and with kick also velocity Verlet's second half kick, tile by tile (advance()).
-void verlet_forces(System& s, bool kick);
+// The same, then tile by tile what velocity Verlet does next with the new forces: nothing,
+// its second half kick (advance()), or that and the next step's first half kick and drift
+// (advance_steps, between two steps of a batch). Returns, for KickDrift, whether the skin
+// criterion asks for a rebuild; false otherwise. A KickDrift step is followed by another step
+// before anything can look at it, so under the linear law it skips the per-pair outputs
+// PairList::fn and ::ft (the springs and overlaps, which the law and the history merge read,
+// are always written): they are fresh after the batch's last step.
+enum class Finish { None, HalfKick, KickDrift };
+bool verlet_forces(System& s, Finish finish);
 
 // The right-hand side of the tangential springs for the ODE integrators: ds/dt of every listed
 // pair and of each grain's wall contacts [m/s], in the rate form of contact_law.hpp.
@@ -152,6 +162,19 @@ void compute_forces_and_spring_rates(System& s, SpringRates& r);
 // (prescribed motion, no accumulation error). Velocities used by the dashpots are the
 // half-step velocities, as in LAMMPS's granular integrators.
 void advance(System& s, double y_bottom_next, double y_top_next);
+
+// Where the walls are at the end of one step [m].
+struct WallTarget {
+  double y_bottom, y_top;
+};
+
+// targets.size() velocity-Verlet steps, the k-th ending with the walls at targets[k]: the same
+// bits as as many calls of advance(). Between two steps of the batch the second half kick of
+// one and the first half kick and drift of the next are one pass over each tile's grains,
+// right after its forces, instead of two passes over all grains: one stream of the grain
+// arrays per step less. Velocities at whole steps exist only after the batch's last step, so
+// whatever reads them (samples, health checks) goes between batches.
+void advance_steps(System& s, std::span<const WallTarget> targets);
 
 // The first half of advance: half kick with the forces at t and drift to t + dt. Returns
 // whether the skin criterion (needs_rebuild) now asks for a rebuild.

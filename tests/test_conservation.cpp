@@ -115,7 +115,7 @@ TEST(Conservation, ControlWithoutVerletsSecondKickDrifts) {
   for (int k = 0; k < 20000; ++k) {
     fx = s.grains.fx, fy = s.grains.fy, tq = s.grains.torque;  // forces at t
     if (kick_and_drift(s)) build_neighbors(s);
-    verlet_forces(s, false);  // forces at t + dt, for the next step's first half kick only
+    verlet_forces(s, Finish::None);  // forces at t + dt, for the next step's first half kick only
     for (std::size_t i = 0; i < s.grains.size(); ++i) {
       s.grains.vx[i] += 0.5 * s.model.dt * fx[i] / s.grains.mass[i];
       s.grains.vy[i] += 0.5 * s.model.dt * fy[i] / s.grains.mass[i];

@@ -92,6 +92,51 @@ TEST(Tiles, TileSizeChangesOnlyRoundOff) {
   EXPECT_LT(df, 1e-6 * fmax);
 }
 
+// advance_steps fuses the second half kick of one step with the first half kick and drift of
+// the next (one pass over each tile's grains, sim/forces.cpp): it must give the same bits as
+// one advance() per step, across rebuilds inside a batch, pairs across tiles, wall contacts,
+// the background drag (on in compressed()) and two threads.
+TEST(Tiles, BatchedStepsGiveTheBitsOfSingleSteps) {
+  Knobs knobs;
+  parallel_min_iterations() = 1;
+  for (int threads : {1, 2}) {
+    System a = compressed(16, threads);
+    System b = a;
+    ASSERT_GT(a.plan.cross.size(), 0u);
+    ASSERT_GT(a.model.background, 0.0);
+    const double dy = 20.0 * a.model.dt;  // walls still closing: rebuilds for the walls too
+    const std::int64_t rebuilds0 = a.rebuilds;
+    for (int batch : {1, 2, 37, 400, 1}) {
+      std::vector<WallTarget> targets;
+      for (int k = 1; k <= batch; ++k) targets.push_back({b.walls.y_bottom + k * dy, b.walls.y_top - k * dy});
+      advance_steps(b, targets);
+      for (const WallTarget& w : targets) advance(a, w.y_bottom, w.y_top);
+    }
+    ASSERT_GT(a.rebuilds, rebuilds0 + 1) << "no rebuild inside a batch: the test would prove less";
+    EXPECT_EQ(a.rebuilds, b.rebuilds);
+    EXPECT_EQ(a.step, b.step);
+    EXPECT_EQ(a.time, b.time);
+    EXPECT_EQ(a.walls.y_top, b.walls.y_top);
+    EXPECT_EQ(a.walls.v_top, b.walls.v_top);
+    EXPECT_EQ(a.grains.x, b.grains.x) << threads;
+    EXPECT_EQ(a.grains.y, b.grains.y);
+    EXPECT_EQ(a.grains.vx, b.grains.vx);
+    EXPECT_EQ(a.grains.vy, b.grains.vy);
+    EXPECT_EQ(a.grains.omega, b.grains.omega);
+    EXPECT_EQ(a.grains.fx, b.grains.fx);
+    EXPECT_EQ(a.grains.fy, b.grains.fy);
+    EXPECT_EQ(a.grains.torque, b.grains.torque);
+    EXPECT_EQ(a.pairs.i, b.pairs.i);
+    EXPECT_EQ(a.pairs.spring, b.pairs.spring);
+    EXPECT_EQ(a.pairs.fn, b.pairs.fn);
+    EXPECT_EQ(a.pairs.ft, b.pairs.ft);
+    EXPECT_EQ(a.pairs.overlap, b.pairs.overlap);
+    EXPECT_EQ(a.wall.fn_bottom, b.wall.fn_bottom);
+    EXPECT_EQ(a.wall.ft_top, b.wall.ft_top);
+    EXPECT_EQ(a.grains.wall_spring_top, b.grains.wall_spring_top);
+  }
+}
+
 TEST(TiledPacking, EveryCopyFeelsTheForcesOfTheSourceAcrossTheSeam) {
   Knobs knobs;
   const auto dir = test::fresh_dir("tile");
