@@ -29,6 +29,12 @@ void VerletIntegrator::step(System& s, double y_bottom_next, double y_top_next) 
   ++stats_.rhs_evaluations;
 }
 
+void VerletIntegrator::steps(System& s, std::span<const WallTarget> targets) {
+  advance_steps(s, targets);
+  for (std::size_t k = 0; k < targets.size(); ++k) stats_.add_step(s.model.dt);
+  stats_.rhs_evaluations += static_cast<std::int64_t>(targets.size());
+}
+
 std::unique_ptr<Integrator> make_integrator(const Config::Integrator& settings) {
   switch (settings.method) {
     case IntegratorMethod::Verlet: return std::make_unique<VerletIntegrator>();

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
 
@@ -45,6 +46,12 @@ class Integrator {
   // s.pairs / s.wall at t + dt, s.step and s.time incremented. The walls move at constant
   // velocity to the given positions (prescribed motion, set exactly at the end of the step).
   virtual void step(System& s, double y_bottom_next, double y_top_next) = 0;
+  // targets.size() steps, the k-th ending with the walls at targets[k]: the same as as many
+  // calls of step(). Verlet fuses consecutive steps (advance_steps); what reads the state at
+  // whole steps (samples, health checks) goes between calls.
+  virtual void steps(System& s, std::span<const WallTarget> targets) {
+    for (const WallTarget& w : targets) step(s, w.y_bottom, w.y_top);
+  }
   // Adaptive steppers only: the solver settings, e.g. "Dormand-Prince 5(4), rtol 1e-06".
   virtual std::string description() const = 0;
 
@@ -60,6 +67,7 @@ class VerletIntegrator final : public Integrator {
  public:
   IntegratorMethod method() const override { return IntegratorMethod::Verlet; }
   void step(System& s, double y_bottom_next, double y_top_next) override;
+  void steps(System& s, std::span<const WallTarget> targets) override;
   std::string description() const override { return "velocity Verlet, fixed dt"; }
 };
 

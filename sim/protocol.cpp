@@ -55,6 +55,14 @@ void Protocol::step(System& s, double y_bottom_next, double y_top_next) {
   }
 }
 
+void Protocol::steps(System& s, std::span<const WallTarget> targets) {
+  try {
+    integrator_->steps(s, targets);
+  } catch (const IntegratorFailure& e) {
+    throw NumericalFailure(s.step, e.what());
+  }
+}
+
 void Protocol::add_integrator_stats(BoundaryReport& r, const System& s) {
   if (integrator_->method() == IntegratorMethod::Verlet) return;  // one step per dt: nothing to say
   const IntegratorStats st = integrator_->take_stats();
@@ -165,6 +173,7 @@ BoundaryReport Protocol::compact(System& s, const std::function<void(const Progr
     if (st_.phase_step == 0 && !st_.approach_done) sample(s);
     // porosity < psi  <=>  gap < H*: compare the gap, not a fresh O(N) porosity, every step.
     std::int64_t taken = 0;
+    std::vector<WallTarget> batch;
     while (s.walls.gap() >= target_gap) {
       if (!st_.approach_done && s.walls.gap() < approach_gap) {
         // The approach ends: the final stage starts from where the walls are now.
@@ -175,10 +184,24 @@ BoundaryReport Protocol::compact(System& s, const std::function<void(const Progr
         st_.compaction_speed = v_final;
         st_.phase_step = 0;
       }
-      const double shift = st_.compaction_speed * dt * static_cast<double>(st_.phase_step + 1);
-      step(s, st_.compaction_y_bottom + shift, st_.compaction_y_top - shift);
-      ++st_.phase_step;
-      ++taken;
+      // The walls' path is prescribed, so the steps up to the next sample, health check, end of
+      // the approach or end of compaction are known before they are taken: one batch. Step by
+      // step this is the loop "while gap >= H*: [switch at H_a], step, sample every `every`,
+      // check every `check`", with the gap after each step that of its target.
+      batch.clear();
+      for (std::int64_t ps = st_.phase_step;;) {
+        const double shift = st_.compaction_speed * dt * static_cast<double>(++ps);
+        const WallTarget w{st_.compaction_y_bottom + shift, st_.compaction_y_top - shift};
+        batch.push_back(w);
+        const auto m = static_cast<std::int64_t>(batch.size());
+        const double gap = w.y_top - w.y_bottom;  // Walls::gap() once the step ends there
+        if ((taken + m) % every == 0 || (s.step + m) % check == 0 || gap < target_gap ||
+            (!st_.approach_done && gap < approach_gap))
+          break;
+      }
+      steps(s, batch);
+      st_.phase_step += static_cast<std::int64_t>(batch.size());
+      taken += static_cast<std::int64_t>(batch.size());
       if (taken % every == 0) {
         sample(s);
         report(1.0 - steps_left(s.walls.gap()) / planned);
@@ -203,9 +226,14 @@ BoundaryReport Protocol::compact(System& s, const std::function<void(const Progr
   const std::int64_t max_steps = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(cfg_.compaction.relax_max_time / dt)));
   const std::int64_t relax_every = std::max<std::int64_t>(1, max_steps / 100);
   const double ke_stop = cfg_.compaction.relax_energy_fraction * st_.relax_kinetic0;
+  std::vector<WallTarget> still;
   while (st_.phase_step < max_steps) {
-    step(s, yb, yt);
-    ++st_.phase_step;
+    // To the next sample, health check or the time limit in one batch.
+    const std::int64_t m = std::min({relax_every - st_.phase_step % relax_every, check - s.step % check,
+                                     max_steps - st_.phase_step});
+    still.assign(static_cast<std::size_t>(m), WallTarget{yb, yt});
+    steps(s, still);
+    st_.phase_step += m;
     if (s.step % check == 0) check_health(s);
     if (st_.phase_step % relax_every == 0) {
       sample(s);
@@ -271,17 +299,25 @@ BoundaryReport Protocol::branch(System& s, const std::function<void(const Progre
   }
   // Interval j of the branch covers the strain fraction [j, j + 1] / S in interval_steps
   // steps; the walls' positions follow from (j, k) alone, so no error accumulates.
+  std::vector<WallTarget> batch;
   while (st_.interval < S) {
+    // Steps k0 .. k1 of the interval's n in one batch: to its end (a sample) or to the next
+    // health check, whichever comes first.
     const std::int64_t n = st_.interval_steps;
-    const std::int64_t k = st_.phase_step - st_.interval_start + 1;  // 1 .. n
-    const double u = (static_cast<double>(st_.interval) + static_cast<double>(k) / static_cast<double>(n)) /
-                     static_cast<double>(S);
-    const double eps = emax * (loading ? u : 1.0 - u);
-    const double H = st_.height0 * (1.0 - eps);
-    step(s, st_.center - 0.5 * H, st_.center + 0.5 * H);
-    ++st_.phase_step;
+    const std::int64_t k0 = st_.phase_step - st_.interval_start + 1;  // 1 .. n
+    const std::int64_t k1 = std::min(n, k0 + (check - s.step % check) - 1);
+    batch.clear();
+    for (std::int64_t k = k0; k <= k1; ++k) {
+      const double u = (static_cast<double>(st_.interval) + static_cast<double>(k) / static_cast<double>(n)) /
+                       static_cast<double>(S);
+      const double eps = emax * (loading ? u : 1.0 - u);
+      const double H = st_.height0 * (1.0 - eps);
+      batch.push_back({st_.center - 0.5 * H, st_.center + 0.5 * H});
+    }
+    steps(s, batch);
+    st_.phase_step += k1 - k0 + 1;
     if (s.step % check == 0) check_health(s);
-    if (k == n) {
+    if (k1 == n) {
       ++st_.interval;
       st_.interval_start = st_.phase_step;
       sample(s);

@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -115,6 +116,7 @@ class Protocol {
  private:
   // One time step by the integrator; its failures become NumericalFailure.
   void step(System& s, double y_bottom_next, double y_top_next);
+  void steps(System& s, std::span<const WallTarget> targets);  // a batch (advance_steps)
   // SUNDIALS runs: an "integrator_stats" event for the interval since the last one.
   void add_integrator_stats(BoundaryReport& r, const System& s);
   BoundaryReport compact(System& s, const std::function<void(const Progress&)>& progress);
