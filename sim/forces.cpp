@@ -107,12 +107,13 @@ struct PairLaw {
 // Pairs [p0, p1): kinematics, the law of contact_law.hpp (linear_spring_dashpot, written with
 // selects instead of branches: the same operations in the same order for pairs in contact),
 // the per-pair results, and the force on i and the tangential force into the chunk buffers.
-GS_KERNEL void pair_chunk(const std::int32_t* __restrict I, const std::int32_t* __restrict J,
+template <bool kStoreForces>
+[[gnu::always_inline]] inline void pair_chunk_body(const std::int32_t* __restrict I, const std::int32_t* __restrict J,
                           const double* __restrict X, const double* __restrict Y, const double* __restrict VX,
                           const double* __restrict VY, const double* __restrict RW, const double* __restrict RSUM,
                           const double* __restrict CRIT, double* __restrict SPRING, double* __restrict FN,
                           double* __restrict FT, double* __restrict OV, const PairLaw k, std::size_t p0, std::size_t p1,
-                          double* __restrict bfx, double* __restrict bfy, double* __restrict bft, bool store_forces) {
+                          double* __restrict bfx, double* __restrict bfy, double* __restrict bft) {
   const double W = k.width;
   const double kn = k.kn, kt = k.kt, mu = k.mu, dt = k.dt, inv_kt = 1.0 / k.kt;
   const double gn0 = k.gamma_n0, gt0 = k.gamma_t0, tfrac = k.tfrac;
@@ -147,7 +148,7 @@ GS_KERNEL void pair_chunk(const std::int32_t* __restrict I, const std::int32_t* 
     s = touching ? s : 0.0;
     SPRING[p] = s;
     OV[p] = ov;
-    if (store_forces) {  // loop-invariant: the compiler makes two loops
+    if constexpr (kStoreForces) {
       FN[p] = fn;
       FT[p] = ft;
     }
@@ -157,6 +158,22 @@ GS_KERNEL void pair_chunk(const std::int32_t* __restrict I, const std::int32_t* 
     bft[q] = ft;
   }
 }
+
+// The two versions of the kernel: with the per-pair outputs fn and ft, and without (a step
+// inside a batch, Finish::KickDrift). Two functions, not a run-time flag: a branch in the loop,
+// even loop-invariant, kept GCC from vectorising it (the step ran at half speed).
+#define GS_PAIR_CHUNK_PARAMS                                                                                         \
+  const std::int32_t *__restrict I, const std::int32_t *__restrict J, const double *__restrict X,                 \
+      const double *__restrict Y, const double *__restrict VX, const double *__restrict VY,                       \
+      const double *__restrict RW, const double *__restrict RSUM, const double *__restrict CRIT,                  \
+      double *__restrict SPRING, double *__restrict FN, double *__restrict FT, double *__restrict OV,            \
+      const PairLaw k, std::size_t p0, std::size_t p1, double *__restrict bfx, double *__restrict bfy,            \
+      double *__restrict bft
+#define GS_PAIR_CHUNK_ARGS I, J, X, Y, VX, VY, RW, RSUM, CRIT, SPRING, FN, FT, OV, k, p0, p1, bfx, bfy, bft
+GS_KERNEL void pair_chunk(GS_PAIR_CHUNK_PARAMS) { pair_chunk_body<true>(GS_PAIR_CHUNK_ARGS); }
+GS_KERNEL void pair_chunk_no_outputs(GS_PAIR_CHUNK_PARAMS) { pair_chunk_body<false>(GS_PAIR_CHUNK_ARGS); }
+#undef GS_PAIR_CHUNK_PARAMS
+#undef GS_PAIR_CHUNK_ARGS
 
 // The same outputs under Hertz-Mindlin (scalar): the law needs the pair's previous overlap,
 // its R* and m* (hertz_mindlin.hpp). Apart pairs: no force, history erased.
@@ -267,9 +284,9 @@ void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t 
     const std::size_t p1 = std::min(p_end, p0 + kChunk);
     PairList& pl = s.pairs;
     if constexpr (std::is_same_v<Law, LinearLaw>) {
-      pair_chunk(I, J, g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), s.r_omega.data(), pl.rsum.data(), pl.crit.data(),
-                 pl.spring.data(), pl.fn.data(), pl.ft.data(), pl.overlap.data(),
-                 pair_law, p0, p1, bfx, bfy, bft, store_forces);
+      (store_forces ? pair_chunk : pair_chunk_no_outputs)(
+          I, J, g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), s.r_omega.data(), pl.rsum.data(), pl.crit.data(),
+          pl.spring.data(), pl.fn.data(), pl.ft.data(), pl.overlap.data(), pair_law, p0, p1, bfx, bfy, bft);
     } else {
       pair_chunk_hertz(s, law, p0, p1, bfx, bfy, bft);
     }
