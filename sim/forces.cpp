@@ -321,6 +321,9 @@ void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t 
   }
 }
 
+// How many wall candidates ahead phase B asks for their cache lines.
+constexpr std::int32_t kWallPrefetch = 8;
+
 // Phase B of tile t: shared pairs, walls, background drag, then what `finish` asks for (the
 // second half kick, or that and the next step's first half kick and drift). Reads only the
 // tile's own grains and the pair slots of phase A, so moving the tile's grains here is safe.
@@ -351,8 +354,20 @@ bool tile_finish(System& s, const Law& law, std::size_t t, Finish finish) {
   }
   const double yb = s.walls.y_bottom, yt = s.walls.y_top;
   const double vb = s.walls.v_bottom, vt = s.walls.v_top;
-  for (std::int32_t q = plan.wall_start[t]; q < plan.wall_start[t + 1]; ++q) {
+  const std::int32_t wall_end = plan.wall_start[t + 1];
+  for (std::int32_t q = plan.wall_start[t]; q < wall_end; ++q) {
     const auto k = static_cast<std::size_t>(plan.wall_grains[static_cast<std::size_t>(q)]);
+    // The wall contacts live in arrays by grain, and the candidates are a sparse 5 % of the
+    // rows: at 1e6 grains every one of their lines comes from memory, unannounced to the
+    // hardware prefetcher. Ask for the lines of the candidate kPrefetch ahead.
+    if (q + kWallPrefetch < wall_end) {
+      const auto f = static_cast<std::size_t>(plan.wall_grains[static_cast<std::size_t>(q + kWallPrefetch)]);
+      for (const double* a : {g.wall_spring_bottom.data(), g.wall_spring_top.data(), wc.overlap_bottom.data(),
+                              wc.overlap_top.data(), wc.fn_bottom.data(), wc.ft_bottom.data(), wc.fn_top.data(),
+                              wc.ft_top.data(), g.vx.data(), g.vy.data(), g.omega.data(), g.y.data(), g.radius.data(),
+                              g.mass.data(), g.fx.data(), g.fy.data(), g.torque.data()})
+        __builtin_prefetch(a + f);
+    }
     const WallResult bot = wall_force<Springs::Increment>(s, k, g.y[k] - yb, vb, +1.0, g.wall_spring_bottom[k],
                                                           wc.overlap_bottom[k], law);
     const WallResult top = wall_force<Springs::Increment>(s, k, yt - g.y[k], vt, -1.0, g.wall_spring_top[k],
