@@ -10,12 +10,12 @@ endif()
 # The engine: state, contact law, neighbours, forces, integrator, measures, protocol, and the
 # mapping to the checkpoint contract. Used by every binary.
 add_library(gs_engine STATIC
-  system.cpp neighbors.cpp forces.cpp model.cpp measure.cpp generate.cpp protocol.cpp snapshot.cpp runner.cpp
+  system.cpp kicks.cpp neighbors.cpp forces.cpp model.cpp measure.cpp generate.cpp protocol.cpp snapshot.cpp runner.cpp
   integrator.cpp integrator_compare.cpp lammps.cpp tile.cpp)
 target_link_libraries(gs_engine PUBLIC gs_config gs_checkpoints Eigen3::Eigen PkgConfig::XXHASH Threads::Threads)
 # The step loop's kernels: std::sqrt without errno (the result is the same correctly rounded
 # value; errno is never read) so that the pair loop vectorises (docs/PERFORMANCE.md).
-set_source_files_properties(forces.cpp system.cpp measure.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+set_source_files_properties(forces.cpp system.cpp kicks.cpp measure.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 if(GS_WITH_SUNDIALS)
   # The validation integrators (ARKODE ERKStep, CVODE Adams); optional, see docs/INTEGRATORS.md.
   target_sources(gs_engine PRIVATE sundials_integrators.cpp)

@@ -23,6 +23,7 @@
 #include "sim/contact_law.hpp"
 #include "sim/hertz_mindlin.hpp"
 #include "sim/kernel.hpp"
+#include "sim/kicks.hpp"
 #include "sim/parallel.hpp"
 #include "sim/system.hpp"
 
@@ -211,55 +212,6 @@ void pair_chunk_hertz(System& s, const HertzMindlinLaw& law, std::size_t p0, std
   }
 }
 
-// Velocity Verlet's second half kick of grains [k0, k1) with the forces just computed.
-GS_KERNEL void half_kick(double* __restrict vx, double* __restrict vy, double* __restrict om,
-                         const double* __restrict fx, const double* __restrict fy, const double* __restrict tq,
-                         const double* __restrict m, const double* __restrict in, std::size_t k0, std::size_t k1,
-                         double half) {
-  for (std::size_t k = k0; k < k1; ++k) {
-    vx[k] += half * fx[k] / m[k];
-    vy[k] += half * fy[k] / m[k];
-    om[k] += half * tq[k] / in[k];
-  }
-}
-
-// Grains [k0, k1) between two steps of a batch (advance_steps): the second half kick of one
-// step and the first half kick and drift of the next, in one pass. The same operations in the
-// same order as half_kick followed by kick_and_drift's kernel (sim/system.cpp), so the same
-// bits; what goes is the second pass over eight arrays of the tile. Returns whether some grain
-// moved more than skin/2 since the last rebuild (the skin criterion of needs_rebuild).
-GS_KERNEL bool kick_kick_drift(double* __restrict x, double* __restrict y, double* __restrict vx, double* __restrict vy,
-                               double* __restrict om, const double* __restrict fx, const double* __restrict fy,
-                               const double* __restrict tq, const double* __restrict m, const double* __restrict in,
-                               const double* __restrict r, double* __restrict rw, const double* __restrict x_ref,
-                               const double* __restrict y_ref, std::size_t k0, std::size_t k1, double dt, double W,
-                               double limit) {
-  const double half = 0.5 * dt, hw = 0.5 * W;
-  int moved = 0;
-  for (std::size_t k = k0; k < k1; ++k) {
-    const double ax = half * fx[k] / m[k], ay = half * fy[k] / m[k], aw = half * tq[k] / in[k];
-    const double u = (vx[k] + ax) + ax;  // end of this step, then half of the next
-    const double v = (vy[k] + ay) + ay;
-    const double w = (om[k] + aw) + aw;
-    vx[k] = u;
-    vy[k] = v;
-    om[k] = w;
-    rw[k] = r[k] * w;
-    double xn = x[k] + dt * u;
-    xn = xn < 0.0 ? xn + W : xn;
-    xn = xn >= W ? xn - W : xn;  // also catches -tiny + W rounding up to W
-    const double yn = y[k] + dt * v;
-    x[k] = xn;
-    y[k] = yn;
-    double dx = xn - x_ref[k];  // minimum image, as in needs_rebuild
-    dx = dx > hw ? dx - W : dx;
-    dx = dx < -hw ? dx + W : dx;
-    const double dy = yn - y_ref[k];
-    moved |= dx * dx + dy * dy > limit;
-  }
-  return moved != 0;
-}
-
 // Phase A of tile t: its pairs' forces, and the sums over the pairs inside the tile.
 template <class Law>
 void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t t, bool store_forces) {
@@ -396,10 +348,7 @@ bool tile_finish(System& s, const Law& law, std::size_t t, Finish finish) {
     half_kick(g.vx.data(), g.vy.data(), g.omega.data(), g.fx.data(), g.fy.data(), g.torque.data(), g.mass.data(),
               g.inertia.data(), k0, k1, 0.5 * md.dt);
   if (finish != Finish::KickDrift) return false;
-  const double half_skin = 0.5 * md.skin;
-  return kick_kick_drift(g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), g.omega.data(), g.fx.data(), g.fy.data(),
-                         g.torque.data(), g.mass.data(), g.inertia.data(), g.radius.data(), s.r_omega.data(),
-                         s.x_ref.data(), s.y_ref.data(), k0, k1, md.dt, s.walls.width, half_skin * half_skin);
+  return kick_kick_drift(drift_arrays(s), k0, k1);
 }
 
 // ---------------------------------------------------------------------------------------------

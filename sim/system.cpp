@@ -1,7 +1,7 @@
 // Grains set-up and the velocity-Verlet step.
 #include "sim/system.hpp"
 
-#include "sim/kernel.hpp"
+#include "sim/kicks.hpp"
 #include "sim/parallel.hpp"
 
 #include <algorithm>
@@ -37,50 +37,9 @@ System make_system(const Model& model, Grains grains, const Walls& walls) {
   return s;
 }
 
-namespace {
-
-
-// Grains [k0, k1): half kick with the forces at t, drift to t + dt (x wrapped into [0, W)),
-// and the skin criterion of needs_rebuild on the way (an or-reduction: order-free). Returns
-// whether some grain moved more than skin/2 since the last rebuild.
-GS_KERNEL bool kick_drift(double* __restrict x, double* __restrict y, double* __restrict vx, double* __restrict vy,
-                          double* __restrict om, const double* __restrict fx, const double* __restrict fy,
-                          const double* __restrict tq, const double* __restrict m, const double* __restrict in,
-                          const double* __restrict r, double* __restrict rw, const double* __restrict x_ref, const double* __restrict y_ref, std::size_t k0,
-                          std::size_t k1, double dt, double W, double limit) {
-  const double half = 0.5 * dt, hw = 0.5 * W;
-  int moved = 0;
-  for (std::size_t k = k0; k < k1; ++k) {
-    const double u = vx[k] + half * fx[k] / m[k];
-    const double v = vy[k] + half * fy[k] / m[k];
-    vx[k] = u;
-    vy[k] = v;
-    const double w = om[k] + half * tq[k] / in[k];
-    om[k] = w;
-    rw[k] = r[k] * w;
-    double xn = x[k] + dt * u;
-    xn = xn < 0.0 ? xn + W : xn;
-    xn = xn >= W ? xn - W : xn;  // also catches -tiny + W rounding up to W
-    const double yn = y[k] + dt * v;
-    x[k] = xn;
-    y[k] = yn;
-    double dx = xn - x_ref[k];  // minimum image, as in needs_rebuild
-    dx = dx > hw ? dx - W : dx;
-    dx = dx < -hw ? dx + W : dx;
-    const double dy = yn - y_ref[k];
-    moved |= dx * dx + dy * dy > limit;
-  }
-  return moved != 0;
-}
-
-}  // namespace
-
 bool kick_and_drift(System& s) {
   Grains& g = s.grains;
-  const double dt = s.model.dt;
-  const double W = s.walls.width;
   const std::size_t n = g.size();
-  const double half_skin = 0.5 * s.model.skin;
   // In ranges of one tile (per-grain work: the ranges change no bit, only who does it).
   bool rebuild = s.x_ref.size() != n || s.plan.tiles() * s.plan.tile < n;
   if (s.x_ref.size() != n) {
@@ -90,11 +49,9 @@ bool kick_and_drift(System& s) {
   s.r_omega.resize(n);
   const std::size_t tile = std::max<std::size_t>(1, s.plan.tile), ranges = (n + tile - 1) / tile;
   std::vector<char> moved(ranges, 0);
+  const DriftArrays a = drift_arrays(s);
   parallel_tiles(ranges, n, [&](std::size_t t) {
-    moved[t] = kick_drift(g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), g.omega.data(), g.fx.data(),
-                          g.fy.data(), g.torque.data(), g.mass.data(), g.inertia.data(), g.radius.data(),
-                          s.r_omega.data(), s.x_ref.data(),
-                          s.y_ref.data(), t * tile, std::min(n, (t + 1) * tile), dt, W, half_skin * half_skin);
+    moved[t] = kick_drift(a, t * tile, std::min(n, (t + 1) * tile));
   });
   return rebuild || std::find(moved.begin(), moved.end(), 1) != moved.end();
 }
