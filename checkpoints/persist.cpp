@@ -1,10 +1,68 @@
 #include "checkpoints/persist.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
+#include <cstring>
+#include <stdexcept>
 
 #include "checkpoints/xdmf.hpp"
 
 namespace gs::ckpt {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Atomic replacement, as for the checkpoint: tmp, fsync, rename, fsync the directory.
+[[noreturn]] void fail(const fs::path& file, const std::string& what) {
+  throw std::runtime_error(file.string() + ": " + what + ": " + std::strerror(errno));
+}
+
+// Writes and fsyncs tmp; failures are reported for file, the name the user knows.
+void write_and_sync(const fs::path& tmp, const std::string& text, const fs::path& file) {
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail(file, "cannot create " + tmp.string());
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      ::close(fd);
+      fail(file, "cannot write " + tmp.string());
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  const int synced = ::fsync(fd);
+  if (::close(fd) != 0 || synced != 0) fail(file, "cannot sync " + tmp.string());
+}
+
+void sync_directory(const fs::path& file) {
+  const fs::path dir = file.has_parent_path() ? file.parent_path() : fs::path(".");
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) fail(file, "cannot open its directory");
+  const int status = ::fsync(fd);
+  ::close(fd);
+  if (status != 0) fail(file, "cannot sync its directory");
+}
+
+}  // namespace
+
+void write_text_durably(const fs::path& file, const std::string& text) {
+  fs::path tmp = file;
+  tmp += ".tmp";
+  try {
+    write_and_sync(tmp, text, file);
+    if (::rename(tmp.c_str(), file.c_str()) != 0) fail(file, "cannot rename " + tmp.string());
+  } catch (...) {
+    // Only a half-written file of ours; a directory of that name is not ours to remove.
+    std::error_code ignored;
+    if (fs::is_regular_file(fs::symlink_status(tmp, ignored))) fs::remove(tmp, ignored);
+    throw;
+  }
+  sync_directory(file);
+}
 
 WriteReceipt write_verified(Checkpoint c, const std::filesystem::path& h5) {
   using clock = std::chrono::steady_clock;

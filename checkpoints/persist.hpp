@@ -1,6 +1,8 @@
 #pragma once
-// One checkpoint boundary's disk work, as one call: the atomic write, the read-back that
-// proves what is on disk verifies, and the XDMF sidecar. Self-contained (it owns its copy of
+// Durable writes of the run directory. A text file written atomically and durably (the
+// XDMF sidecars, run.toml, the LAMMPS export), and one checkpoint boundary's disk work, as one
+// call: the atomic write, the read-back that proves what is on disk verifies, and the XDMF
+// sidecar. Self-contained (it owns its copy of
 // the checkpoint and touches nothing else), so the runner can run it on a second thread
 // while the simulation goes on (sim/runner.cpp, docs/CHECKPOINT.md "Writing in the
 // background").
@@ -11,6 +13,11 @@
 #include "checkpoints/checkpoint.hpp"
 
 namespace gs::ckpt {
+
+// FILE.tmp written, fsynced and renamed over FILE, then the directory fsynced: a crash leaves
+// the old FILE or the new one. Throws std::runtime_error naming FILE and the system's reason;
+// a half-written FILE.tmp is removed, an existing FILE untouched.
+void write_text_durably(const std::filesystem::path& file, const std::string& text);
 
 struct WriteReceipt {
   std::string digest;          // state_digest of the file as read back

@@ -8,6 +8,8 @@
 //    C x 2 array (i0 j0 i1 j1 ...) that the topology needs.
 #include "checkpoints/xdmf.hpp"
 
+#include "checkpoints/persist.hpp"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -183,55 +185,10 @@ std::string reference_to(const fs::path& h5, const fs::path& xmf) {
   return rel.empty() ? h5.filename().string() : rel.generic_string();
 }
 
-// ---------------------------------------------------------------------------------------
-// Atomic replacement, as for the checkpoint: tmp, fsync, rename, fsync the directory.
-
-[[noreturn]] void fail(const fs::path& xmf, const std::string& what) {
-  throw CheckpointError(xmf.string(), "", what + ": " + std::strerror(errno));
-}
-
-void write_and_sync(const fs::path& file, const std::string& text, const fs::path& xmf) {
-  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail(xmf, "cannot create " + file.string());
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      ::close(fd);
-      fail(xmf, "cannot write " + file.string());
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  const int synced = ::fsync(fd);
-  if (::close(fd) != 0 || synced != 0) fail(xmf, "cannot sync " + file.string());
-}
-
-void sync_directory(const fs::path& xmf) {
-  const fs::path dir = xmf.has_parent_path() ? xmf.parent_path() : fs::path(".");
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) fail(xmf, "cannot open its directory");
-  const int status = ::fsync(fd);
-  ::close(fd);
-  if (status != 0) fail(xmf, "cannot sync its directory");
-}
-
 }  // namespace
 
 void write_xdmf(const Checkpoint& c, const fs::path& h5, const fs::path& xmf) {
-  const std::string text = render(c, reference_to(h5, xmf));
-  fs::path tmp = xmf;
-  tmp += ".tmp";
-  try {
-    write_and_sync(tmp, text, xmf);
-    if (::rename(tmp.c_str(), xmf.c_str()) != 0) fail(xmf, "cannot rename " + tmp.string());
-  } catch (...) {
-    // Only a half-written file of ours; a directory of that name is not ours to remove.
-    std::error_code ignored;
-    if (fs::is_regular_file(fs::symlink_status(tmp, ignored))) fs::remove(tmp, ignored);
-    throw;
-  }
-  sync_directory(xmf);
+  write_text_durably(xmf, render(c, reference_to(h5, xmf)));
 }
 
 }  // namespace gs::ckpt

@@ -2,6 +2,8 @@
 // model in LAMMPS's terms; what cannot map exactly is said in the script's comments.
 #include "sim/lammps.hpp"
 
+#include "checkpoints/persist.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -29,15 +31,13 @@ std::string exact(double x) {
   return buf;
 }
 
+// An output path that cannot be written is the user's to fix (exit code 2).
 void write_text_atomic(const fs::path& file, const std::string& text) {
-  const fs::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) throw UsageError(file.string() + ": cannot write");
+  try {
+    ckpt::write_text_durably(file, text);
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
   }
-  fs::rename(tmp, file);
 }
 
 }  // namespace

@@ -174,7 +174,8 @@ int main(int argc, char** argv) {
     if (*exporter) {
       if (std::isfinite(export_wall_speed)) export_opt.wall_speed = export_wall_speed;
       if (std::isfinite(export_friction)) export_opt.friction = export_friction;
-      std::cout << "written: " << gs::export_lammps(export_checkpoint, export_dir, export_opt) << "\n";
+      const std::string written = gs::export_lammps(export_checkpoint, export_dir, export_opt);
+      std::cout << "written: " << written << "\n";  // only once both files are in place
       return 0;
     }
     if (*tile) {

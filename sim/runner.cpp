@@ -36,17 +36,6 @@ std::string checkpoint_name(std::int64_t cycle) {
   return buf;
 }
 
-void write_text_atomic(const fs::path& file, const std::string& text) {
-  const fs::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error(file.string() + ": cannot write");
-  }
-  fs::rename(tmp, file);
-}
-
 std::string read_text(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw UsageError(file.string() + ": cannot read (is this a run directory?)");
@@ -426,7 +415,7 @@ int run_new(const Config& cfg, const fs::path& run_dir, const RunOptions& opt) {
 
   fs::create_directories(run_dir / "checkpoints");
   const std::string toml = to_toml(cfg);
-  write_text_atomic(run_dir / "run.toml", toml);
+  ckpt::write_text_durably(run_dir / "run.toml", toml);
   const RunInfo info{toml, run_id_of(toml)};
   Driver driver(cfg, run_dir, info, opt);
   ckpt::Event started = make_event("run_started");

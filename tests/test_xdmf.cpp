@@ -220,10 +220,11 @@ TEST_F(XdmfTest, FailedWriteNamesTheFile) {
   const fs::path xmf = dir_ / "missing" / "cycle-0001.xmf";
   try {
     write_xdmf(c, dir_ / "cycle-0001.h5", xmf);
-    FAIL() << "expected a CheckpointError";
-  } catch (const CheckpointError& e) {
-    EXPECT_EQ(e.file(), xmf.string());
+    FAIL() << "expected a std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(xmf.string() + ": cannot create", 0), 0u) << e.what();
   }
+  EXPECT_FALSE(fs::exists(xmf));
 }
 
 }  // namespace
