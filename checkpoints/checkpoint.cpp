@@ -402,6 +402,7 @@ void check_object_name(const std::string& name, const std::string& label, const 
 // library-version bounds are what make the output a pure function of the content.
 struct CreationProperties {
   Handle fapl, fcpl, gcpl, dcpl;
+  bool in_memory = false;  // the core driver: the image reaches the file when it closes
 };
 
 // Files up to this size are built (and read) in memory by HDF5's core driver and moved to
@@ -432,7 +433,8 @@ void use_core_driver(hid_t fapl, std::uintmax_t increment, bool backing_store, c
 CreationProperties creation_properties(const Site& site, std::uintmax_t expected_bytes) {
   CreationProperties p;
   p.fapl = site.own(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "", "cannot create property list");
-  if (expected_bytes <= kInMemoryBytes) use_core_driver(p.fapl.get(), expected_bytes, true, site);
+  p.in_memory = expected_bytes <= kInMemoryBytes;
+  if (p.in_memory) use_core_driver(p.fapl.get(), expected_bytes, true, site);
   // The 1.8 object format: readable by every HDF5 since 1.8 (h5py, ParaView, MATLAB) and
   // it brings checksummed metadata, so corruption outside the data is detected by HDF5.
   site.ok(H5Pset_libver_bounds(p.fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18), "",
@@ -625,7 +627,10 @@ void write_hdf5(const Checkpoint& c, const fs::path& file, const Site& site) {
     write_attributes(root.get(), "/", c.root, site);
     for (const auto& [path, g] : c.groups) write_group(root.get(), path, g, props, site);
   }
-  site.ok(H5Fflush(f.get(), H5F_SCOPE_GLOBAL), "", "cannot flush " + file.string());
+  // The default driver flushes here so that a failure names the flush; the core driver would
+  // write its whole allocated image now (up to a growth increment past the data) and again,
+  // truncated, at the close, which writes it once.
+  if (!props.in_memory) site.ok(H5Fflush(f.get(), H5F_SCOPE_GLOBAL), "", "cannot flush " + file.string());
   site.ok(f.close(), "", "cannot close " + file.string());
 }
 

@@ -29,13 +29,18 @@ void write_and_sync(const fs::path& tmp, const std::string& text, const fs::path
     const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) {
+      const int saved = errno;  // close() may change it
       ::close(fd);
+      errno = saved;
       fail(file, "cannot write " + tmp.string());
     }
     done += static_cast<std::size_t>(n);
   }
   const int synced = ::fsync(fd);
-  if (::close(fd) != 0 || synced != 0) fail(file, "cannot sync " + tmp.string());
+  const int saved = errno;
+  const int closed = ::close(fd);
+  if (synced != 0) errno = saved;
+  if (closed != 0 || synced != 0) fail(file, "cannot sync " + tmp.string());
 }
 
 void sync_directory(const fs::path& file) {
@@ -43,7 +48,9 @@ void sync_directory(const fs::path& file) {
   const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (fd < 0) fail(file, "cannot open its directory");
   const int status = ::fsync(fd);
+  const int saved = errno;
   ::close(fd);
+  errno = saved;
   if (status != 0) fail(file, "cannot sync its directory");
 }
 

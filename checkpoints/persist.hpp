@@ -15,8 +15,10 @@
 namespace gs::ckpt {
 
 // FILE.tmp written, fsynced and renamed over FILE, then the directory fsynced: a crash leaves
-// the old FILE or the new one. Throws std::runtime_error naming FILE and the system's reason;
-// a half-written FILE.tmp is removed, an existing FILE untouched.
+// the old FILE or the new one. Throws std::runtime_error naming FILE and the system's reason.
+// A failure before the rename removes the half-written FILE.tmp and leaves an existing FILE
+// untouched; a failure to sync the directory comes after FILE was replaced (the new content is
+// in place, its durability across a power cut unproven).
 void write_text_durably(const std::filesystem::path& file, const std::string& text);
 
 struct WriteReceipt {

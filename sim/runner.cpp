@@ -9,9 +9,11 @@
 #include <cstdio>
 #include <fstream>
 #include <future>
+#include <memory>
 #include <optional>
 #include <iostream>
 #include <sstream>
+#include <system_error>
 
 #include "checkpoints/checkpoint.hpp"
 #include "checkpoints/fault.hpp"
@@ -185,8 +187,13 @@ class Driver {
         }
         proto.record() = CycleRecord{};
       }
+    } catch (const PendingWriteFailed&) {
+      return settle();  // the storage failure: run_failed, exit code 1
     } catch (const NumericalFailure& f) {
-      if (const int rc = settle(); rc != 0) return rc;  // the last good checkpoint is journaled first
+      if (const int rc = settle(); rc != 0) {  // the last good checkpoint is journaled first
+        std::cerr << "granular-sim: the run had also failed at step " << f.step << ": " << f.what() << "\n";
+        return rc;
+      }
       ckpt::Event e = make_event("run_failed");
       e.with("step", f.step).with("reason", std::string(f.what()));
       journal_.append(e);
@@ -228,25 +235,38 @@ class Driver {
     pending_->name = name;
     pending_->file = dir_ / "checkpoints" / name;
     pending_->step = step;
-    pending_->future = std::async(std::launch::async, [c = std::move(c), file = pending_->file]() mutable {
+    // Shared, so that this thread still holds the state if no writer thread can be started.
+    auto state = std::make_shared<ckpt::Checkpoint>(std::move(c));
+    auto work = [file = pending_->file, state] {
       try {
-        return Outcome{ckpt::write_verified(std::move(c), file), {}};
+        return Outcome{ckpt::write_verified(std::move(*state), file), {}};
       } catch (const std::exception& err) {
         return Outcome{{}, err.what()};
       }
-    });
+    };
+    try {
+      pending_->future = std::async(std::launch::async, work);
+    } catch (const std::system_error&) {
+      // No thread to be had (a process limit): write here and now, as before the writer thread.
+      pending_->outcome = work();
+    }
   }
+
+  // A pending write that failed, seen by poll() in the middle of the protocol's advance: the
+  // run stops there rather than computing to its next boundary for nothing.
+  struct PendingWriteFailed {};
 
   // Called with every sample's progress: journals the pending checkpoint as soon as its writer
   // is done, so that its line appears when the file is safe, not at the next boundary. A failed
-  // write is left for settle(), after the protocol's advance, which ends the run.
+  // write unwinds the protocol's advance (PendingWriteFailed), and loop() ends the run.
   void poll() {
     if (!pending_) return;
     if (!pending_->outcome) {
       if (pending_->future.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
       pending_->outcome = pending_->future.get();
     }
-    if (pending_->outcome->error.empty()) settle();
+    if (!pending_->outcome->error.empty()) throw PendingWriteFailed{};
+    settle();
   }
 
   // Waits for the pending checkpoint, if any, and journals its boundary's events. Returns the
@@ -256,7 +276,7 @@ class Driver {
     const auto t0 = std::chrono::steady_clock::now();
     Pending p = std::move(*pending_);
     pending_.reset();
-    const Outcome o = p.outcome ? std::move(*p.outcome) : p.future.get();
+    const Outcome o = p.outcome ? std::move(*p.outcome) : p.future.get();  // outcome: poll's or the fallback's
     if (!o.error.empty())
       return storage_failure(p.step, "cannot write checkpoint " + p.file.string() + ": " + o.error);
     background_seconds_ += o.receipt.seconds;
