@@ -4,8 +4,8 @@
 // (sim/sundials_integrators.hpp) advance the same system, with the same contact law in rate
 // form, as error-controlled references that validate it (docs/INTEGRATORS.md).
 //
-// The interface is one virtual call per time step, never per pair: the Verlet hot loop is
-// gs::advance itself.
+// The interface is one virtual call per time step or per batch of steps (steps(), between two
+// looks at the state), never per pair: the Verlet hot loop is gs::advance / gs::advance_steps.
 #include <cstdint>
 #include <limits>
 #include <memory>
