@@ -402,39 +402,26 @@ void check_object_name(const std::string& name, const std::string& label, const 
 // library-version bounds are what make the output a pure function of the content.
 struct CreationProperties {
   Handle fapl, fcpl, gcpl, dcpl;
-  bool in_memory = false;  // the core driver: the image reaches the file when it closes
 };
 
-// Files up to this size are built (and read) in memory by HDF5's core driver and moved to
-// or from disk in one system call, instead of the ~100 small writes (~180 reads) of
-// metadata and columns through the default driver: a 1000-grain checkpoint (360 kB) took
-// 4.7 ms to write and 2.3 ms to read, 3.4 and 2.2 ms of it CPU. Larger files (a million
-// grains: 290 MB) keep the default driver, so that their image is never held in memory
-// beside the state it was made from. The bytes in the file are the same either way.
+// Files up to this size are read in memory: HDF5's core driver reads the whole file in one
+// system call at open, instead of the default driver's ~180 small reads of metadata and
+// columns (a 1000-grain checkpoint, 360 kB: 2.3 -> 1.3 ms). Larger files (a million grains:
+// 290 MB) keep the default driver, so that their image is never held in memory beside the
+// columns read from it. Writing stays with the default driver: the core driver's backing store
+// writes the same bytes only 0.7 ms faster, the runner writes on a second thread anyway, and
+// when that write fails (a full disk, `ulimit -f`) HDF5 1.10 leaks the file's image.
 constexpr std::uintmax_t kInMemoryBytes = std::uintmax_t{64} << 20;
 
-// An HDF5 file's bytes for c, to within its metadata: the columns' payload plus a page.
-std::uintmax_t payload_bytes(const Checkpoint& c) {
-  std::uintmax_t bytes = kSealBytes + 4096;
-  for (const auto& [path, g] : c.groups)
-    for (const auto& [name, column] : g.columns)
-      bytes += std::visit([](const auto& v) { return v.size() * sizeof(v[0]); }, column) + 512;
-  return bytes;
+// The core driver for reading a file of `bytes` (it allocates the image in one piece).
+void use_core_driver(hid_t fapl, std::uintmax_t bytes, const Site& site) {
+  site.ok(H5Pset_fapl_core(fapl, static_cast<std::size_t>(std::max<std::uintmax_t>(bytes, 1 << 16)), false), "",
+          "cannot select the in-memory file driver");
 }
 
-// The core driver, growing by `increment` bytes; `backing_store` writes the image to the
-// file when it closes (for reading, the whole file is read at open).
-void use_core_driver(hid_t fapl, std::uintmax_t increment, bool backing_store, const Site& site) {
-  site.ok(H5Pset_fapl_core(fapl, static_cast<std::size_t>(std::max<std::uintmax_t>(increment, 1 << 16)),
-                           backing_store),
-          "", "cannot select the in-memory file driver");
-}
-
-CreationProperties creation_properties(const Site& site, std::uintmax_t expected_bytes) {
+CreationProperties creation_properties(const Site& site) {
   CreationProperties p;
   p.fapl = site.own(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "", "cannot create property list");
-  p.in_memory = expected_bytes <= kInMemoryBytes;
-  if (p.in_memory) use_core_driver(p.fapl.get(), expected_bytes, true, site);
   // The 1.8 object format: readable by every HDF5 since 1.8 (h5py, ParaView, MATLAB) and
   // it brings checksummed metadata, so corruption outside the data is detected by HDF5.
   site.ok(H5Pset_libver_bounds(p.fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18), "",
@@ -618,7 +605,7 @@ void check_seal(const fs::path& file, const Site& site) {
 
 // Writes the whole file and closes it, checking the close (which is where HDF5 flushes).
 void write_hdf5(const Checkpoint& c, const fs::path& file, const Site& site) {
-  const CreationProperties props = creation_properties(site, payload_bytes(c));
+  const CreationProperties props = creation_properties(site);
   Handle f = site.own(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, props.fcpl.get(), props.fapl.get()),
                       H5Fclose, "", "cannot create temporary file " + file.string());
   {
@@ -627,10 +614,7 @@ void write_hdf5(const Checkpoint& c, const fs::path& file, const Site& site) {
     write_attributes(root.get(), "/", c.root, site);
     for (const auto& [path, g] : c.groups) write_group(root.get(), path, g, props, site);
   }
-  // The default driver flushes here so that a failure names the flush; the core driver would
-  // write its whole allocated image now (up to a growth increment past the data) and again,
-  // truncated, at the close, which writes it once.
-  if (!props.in_memory) site.ok(H5Fflush(f.get(), H5F_SCOPE_GLOBAL), "", "cannot flush " + file.string());
+  site.ok(H5Fflush(f.get(), H5F_SCOPE_GLOBAL), "", "cannot flush " + file.string());
   site.ok(f.close(), "", "cannot close " + file.string());
 }
 
@@ -910,7 +894,7 @@ Checkpoint read(const fs::path& path) {
   check_readable(path, site);
   check_seal(path, site);
   Handle fapl = site.own(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "", "cannot create property list");
-  if (site.file_bytes <= kInMemoryBytes) use_core_driver(fapl.get(), site.file_bytes, false, site);
+  if (site.file_bytes <= kInMemoryBytes) use_core_driver(fapl.get(), site.file_bytes, site);
   Handle f = site.own(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.get()), H5Fclose, "",
                       "not a readable HDF5 file");
   Handle root = site.own(H5Gopen2(f.get(), "/", H5P_DEFAULT), H5Gclose, "group /",
