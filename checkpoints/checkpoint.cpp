@@ -5,6 +5,7 @@
 #include "checkpoints/checkpoint.hpp"
 
 #include "checkpoints/fault.hpp"
+#include "checkpoints/seal.hpp"
 
 #include <fcntl.h>
 #include <hdf5.h>
@@ -322,7 +323,6 @@ std::string hdf5_reason() {
 }
 
 // Everything below throws through these, so that each message carries the file name.
-constexpr std::size_t kSealBytes = 512;  // HDF5 user blocks are 0 or a power of two >= 512
 
 struct Site {
   std::string file;  // as shown in messages
@@ -524,82 +524,6 @@ void write_group(hid_t root, const std::string& path, const Group& g,
     const std::string label = dataset_label(where, name);
     check_object_name(name, label, site);
     write_column(group.get(), name, column, label, props, site);
-  }
-}
-
-// -----------------------------------------------------------------------------------------
-// The seal: the first kSealBytes of every checkpoint are an HDF5 user block (HDF5, h5py and
-// h5dump skip it) holding the length and XXH3-128 of the bytes after it. read() checks the
-// seal before HDF5 parses anything, so a damaged file is refused without HDF5 ever walking
-// damaged metadata (HDF5 1.10 can loop forever on a damaged global heap: found by fuzzing).
-[[noreturn]] void fail_errno(const Site& site, const std::string& what);
-
-constexpr char kSealMagic[] = "granular-solids-checkpoint seal v1\n";
-
-std::string seal_text(std::uintmax_t length, const std::string& hash) {
-  std::string text = std::string(kSealMagic) + "length " + std::to_string(length) + "\nxxh3-128 " + hash + "\n";
-  text.resize(kSealBytes, '\0');
-  return text;
-}
-
-// The file's seal block (its first kSealBytes, or fewer if it is shorter), and the length
-// and XXH3-128 of the bytes after it, streamed in blocks of 1 MiB: a checkpoint of a million
-// grains (~290 MB) is never held in memory whole just to check its seal.
-struct SealedBytes {
-  std::string head;
-  std::uintmax_t length = 0;  // bytes after the seal block
-  std::string hash;           // their XXH3-128 as hex
-};
-
-SealedBytes hash_after_seal(const fs::path& file, const Site& site) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) fail_errno(site, "cannot open");
-  SealedBytes out;
-  out.head.resize(kSealBytes);
-  in.read(out.head.data(), static_cast<std::streamsize>(kSealBytes));
-  out.head.resize(static_cast<std::size_t>(in.gcount()));
-  if (in.bad()) fail_errno(site, "cannot read");
-  const std::unique_ptr<XXH3_state_t, decltype(&XXH3_freeState)> state(XXH3_createState(), &XXH3_freeState);
-  if (!state || XXH3_128bits_reset(state.get()) != XXH_OK) throw std::bad_alloc();
-  std::vector<char> block(std::size_t{1} << 20);
-  while (in) {
-    in.read(block.data(), static_cast<std::streamsize>(block.size()));
-    const auto got = static_cast<std::size_t>(in.gcount());
-    if (got == 0) break;
-    XXH3_128bits_update(state.get(), block.data(), got);
-    out.length += got;
-  }
-  if (in.bad()) fail_errno(site, "cannot read");
-  const XXH128_hash_t h = XXH3_128bits_digest(state.get());
-  char buf[33];
-  std::snprintf(buf, sizeof buf, "%016llx%016llx", static_cast<unsigned long long>(h.high64),
-                static_cast<unsigned long long>(h.low64));
-  out.hash = buf;
-  return out;
-}
-
-void write_seal(const fs::path& file, const Site& site) {
-  const SealedBytes b = hash_after_seal(file, site);
-  if (b.head.size() < kSealBytes) site.fail("", "file shorter than its seal block");
-  const std::string text = seal_text(b.length, b.hash);
-  std::fstream io(file, std::ios::in | std::ios::out | std::ios::binary);
-  io.write(text.data(), static_cast<std::streamsize>(text.size()));
-  io.flush();
-  if (!io) fail_errno(site, "cannot write the seal");
-}
-
-void check_seal(const fs::path& file, const Site& site) {
-  const SealedBytes b = hash_after_seal(file, site);
-  const std::string magic(kSealMagic);
-  if (b.head.compare(0, magic.size(), magic) != 0)
-    site.fail("seal", "not a granular-solids checkpoint (no seal block at the start of the file)");
-  if (b.head.size() < kSealBytes) site.fail("seal", "file is shorter than its seal block (truncated)");
-  const std::string expected = seal_text(b.length, b.hash);
-  if (b.head.compare(0, kSealBytes, expected) != 0) {
-    std::string header(b.head.data(), ::strnlen(b.head.data(), kSealBytes));
-    std::replace(header.begin(), header.end(), '\n', ' ');
-    site.fail("seal", "file bytes do not match the seal (damaged or truncated: " + std::to_string(b.length) +
-                          " bytes after the seal; seal says: " + header.substr(magic.size()) + ")");
   }
 }
 
@@ -868,7 +792,7 @@ void write_atomic(Checkpoint c, const fs::path& path) {
   const QuietHdf5 quiet;
   try {
     write_hdf5(c, tmp, site);
-    write_seal(tmp, site);
+    write_seal(tmp, site.file);
     fsync_path(tmp, O_RDONLY, site);
     if (fault_point("checkpoint.tmp_written")) die();
     if (::rename(tmp.c_str(), path.c_str()) != 0)
@@ -883,7 +807,7 @@ void write_atomic(Checkpoint c, const fs::path& path) {
 
 void seal(const fs::path& path) {
   const Site site{path.string()};
-  write_seal(path, site);
+  write_seal(path, site.file);
   fsync_path(path, O_RDONLY, site);
 }
 
@@ -892,7 +816,7 @@ Checkpoint read(const fs::path& path) {
   const Site site{path.string(), fs::file_size(path, size_error)};
   const QuietHdf5 quiet;
   check_readable(path, site);
-  check_seal(path, site);
+  check_seal(path, site.file);
   Handle fapl = site.own(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "", "cannot create property list");
   if (site.file_bytes <= kInMemoryBytes) use_core_driver(fapl.get(), site.file_bytes, site);
   Handle f = site.own(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.get()), H5Fclose, "",
