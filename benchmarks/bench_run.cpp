@@ -11,7 +11,7 @@
 // like LAMMPS after read_data. --order renumbers the grains first (history kept): random (a
 // fixed shuffle: what an unsorted large packing gives) or z (sim/generate.hpp's Z order, as a
 // new run sorts its packing). --batch B advances B steps per call (gs::advance_steps, as the
-// protocol does between samples; default 500); --batch 1 is one gs::advance per step. Only
+// protocol does between samples; default 500); --batch 1 is one step per call. Only
 // the step loop is timed (LAMMPS's "Loop time" likewise).
 // Prints the grain-steps per second and, in this project's conventions (compression
 // positive), the wall loads and the stress with and without the walls' part.
@@ -229,10 +229,7 @@ int main(int argc, char** argv) {
       const double shift = wall_speed * (static_cast<double>(k) * dt);
       targets.push_back({yb0 + shift, yt0 - shift});
     }
-    if (batch == 1)
-      gs::advance(s, targets[0].y_bottom, targets[0].y_top);
-    else
-      gs::advance_steps(s, targets);
+    gs::advance_steps(s, targets);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu_seconds = cpu_now() - cpu0;

@@ -31,6 +31,8 @@ struct Group {
   double real(const std::string& name, const std::string& where) const;
   std::int64_t integer(const std::string& name, const std::string& where) const;
   const std::string& text(const std::string& name, const std::string& where) const;
+
+  bool empty() const { return columns.empty() && attributes.empty(); }
 };
 
 // A whole file. Group keys are slash paths without the leading slash ("state/grains").

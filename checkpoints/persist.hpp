@@ -1,11 +1,10 @@
 #pragma once
-// Durable writes of the run directory. A text file written atomically and durably (the
-// XDMF sidecars, run.toml, the LAMMPS export), and one checkpoint boundary's disk work, as one
-// call: the atomic write, the read-back that proves what is on disk verifies, and the XDMF
-// sidecar. Self-contained (it owns its copy of
-// the checkpoint and touches nothing else), so the runner can run it on a second thread
-// while the simulation goes on (sim/runner.cpp, docs/CHECKPOINT.md "Writing in the
-// background").
+// Durable writes of the run directory: a text file replaced atomically and durably (the XDMF
+// sidecars, run.toml, the LAMMPS export), and one checkpoint boundary's disk work as one call
+// (the atomic write, the read-back that proves what is on disk verifies, the XDMF sidecar).
+// write_verified owns its copy of the checkpoint and touches nothing else, so the runner runs
+// it on a second thread while the simulation goes on (sim/runner.cpp, docs/CHECKPOINT.md
+// "Writing in the background").
 #include <cstdint>
 #include <filesystem>
 #include <string>

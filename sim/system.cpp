@@ -75,22 +75,20 @@ void end_step(System& s) {
 }  // namespace
 
 void advance(System& s, double y_bottom_next, double y_top_next) {
-  // Half kick with the forces at t, then drift to t + dt.
-  const bool rebuild = kick_and_drift(s);
-  move_walls(s, {y_bottom_next, y_top_next});
-  // The wall candidates hold while no wall moved more than skin/2 either.
-  if (rebuild || walls_moved(s)) build_neighbors(s);
-  // Forces at t + dt and the second half kick with them.
-  verlet_forces(s, Finish::HalfKick);
-  end_step(s);
+  const WallTarget w{y_bottom_next, y_top_next};
+  advance_steps(s, {&w, 1});
 }
 
 void advance_steps(System& s, std::span<const WallTarget> targets) {
   if (targets.empty()) return;
+  // Half kick with the forces at t, then drift to t + dt.
   bool rebuild = kick_and_drift(s);
   for (std::size_t k = 0; k < targets.size(); ++k) {
     move_walls(s, targets[k]);
+    // The wall candidates hold while no wall moved more than skin/2 either.
     if (rebuild || walls_moved(s)) build_neighbors(s);
+    // Forces at t + dt, then the second half kick (the last step) or that and the next
+    // step's first half kick and drift.
     const bool last = k + 1 == targets.size();
     // The same precondition as kick_and_drift's (a list that covers every grain), which a
     // build just established.
