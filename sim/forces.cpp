@@ -213,6 +213,11 @@ void pair_chunk_hertz(System& s, const HertzMindlinLaw& law, std::size_t p0, std
 }
 
 // Phase A of tile t: its pairs' forces, and the sums over the pairs inside the tile.
+// The kernel fills the tile's force buffers chunk by chunk; then each grain of the tile, in
+// ascending order, sums in registers the pairs in which it is j (own_j: all of them come
+// before its own run, since the list is sorted by i) and then its own run as i, both in list
+// order: the additions of adding each pair to both grains in list order, without a store and
+// reload of fx[j] per pair, and each grain's forces written once (no zeroing pass).
 template <class Law>
 void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t t, bool store_forces) {
   Grains& g = s.grains;
@@ -222,54 +227,60 @@ void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t 
   double* __restrict fy = g.fy.data();
   double* __restrict tq = g.torque.data();
   const double* __restrict r = g.radius.data();
-  std::fill(fx + k0, fx + k1, 0.0);
-  std::fill(fy + k0, fy + k1, 0.0);
-  std::fill(tq + k0, tq + k1, 0.0);
   const std::int32_t* I = s.pairs.i.data();
   const std::int32_t* J = s.pairs.j.data();
   const auto end = static_cast<std::int32_t>(k1);
-  alignas(64) double bfx[kChunk], bfy[kChunk], bft[kChunk];
-  double* __restrict cross_force = s.cross_force.data();
-  auto slot = static_cast<std::size_t>(plan.cross_slot_start[t]);
-  const auto p_end = static_cast<std::size_t>(plan.pair_start[t + 1]);
-  for (auto p0 = static_cast<std::size_t>(plan.pair_start[t]); p0 < p_end; p0 += kChunk) {
-    const std::size_t p1 = std::min(p_end, p0 + kChunk);
+  const auto pb = static_cast<std::size_t>(plan.pair_start[t]);
+  const auto pe = static_cast<std::size_t>(plan.pair_start[t + 1]);
+  const std::size_t np = pe - pb;
+  // The tile's buffers: about 2.5 pairs per grain, 60 KiB for a tile of 1024 grains (in L2).
+  thread_local std::vector<double> buffers;
+  if (buffers.size() < 3 * np + 8) buffers.resize(3 * np + 8);
+  double* __restrict bfx = buffers.data();
+  double* __restrict bfy = bfx + np;
+  double* __restrict bft = bfy + np;
+  for (std::size_t p0 = pb; p0 < pe; p0 += kChunk) {
+    const std::size_t p1 = std::min(pe, p0 + kChunk), q0 = p0 - pb;
     PairList& pl = s.pairs;
     if constexpr (std::is_same_v<Law, LinearLaw>) {
       (store_forces ? pair_chunk : pair_chunk_no_outputs)(
           I, J, g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), s.r_omega.data(), pl.rsum.data(), pl.crit.data(),
-          pl.spring.data(), pl.fn.data(), pl.ft.data(), pl.overlap.data(), pair_law, p0, p1, bfx, bfy, bft);
+          pl.spring.data(), pl.fn.data(), pl.ft.data(), pl.overlap.data(), pair_law, p0, p1, bfx + q0, bfy + q0,
+          bft + q0);
     } else {
-      pair_chunk_hertz(s, law, p0, p1, bfx, bfy, bft);
+      pair_chunk_hertz(s, law, p0, p1, bfx + q0, bfy + q0, bft + q0);
     }
-    // The list is sorted by i: grain i's sum stays in registers over its run of pairs (the
-    // same additions in the same order as one at a time through memory, without the chain of
-    // store-to-load forwarding); each j is distinct within a run.
-    for (std::size_t p = p0; p < p1;) {
-      const std::int32_t a = I[p];
-      double ax = fx[a], ay = fy[a], at = tq[a];
-      const double ra = r[a];
-      for (; p < p1 && I[p] == a; ++p) {
-        const std::int32_t b = J[p];
-        const std::size_t q = p - p0;
-        if (b >= end) {  // shared with a later tile: its force waits for phase B
-          cross_force[3 * slot] = bfx[q];
-          cross_force[3 * slot + 1] = bfy[q];
-          cross_force[3 * slot + 2] = bft[q];
-          ++slot;
-          continue;
-        }
-        ax += bfx[q];
-        ay += bfy[q];
-        at -= ra * bft[q];  // torque -r ft on both grains of the pair
-        fx[b] -= bfx[q];
-        fy[b] -= bfy[q];
-        tq[b] -= r[b] * bft[q];
+  }
+  double* __restrict cross_force = s.cross_force.data();
+  auto slot = static_cast<std::size_t>(plan.cross_slot_start[t]);
+  const std::int32_t* __restrict own_j = plan.own_j.data();
+  const std::int32_t* __restrict own_j_start = plan.own_j_start.data();
+  std::size_t p = pb;
+  for (std::size_t k = k0; k < k1; ++k) {
+    double ax = 0.0, ay = 0.0, at = 0.0;
+    const double rk = r[k];
+    for (std::int32_t e = own_j_start[k]; e < own_j_start[k + 1]; ++e) {  // k is j: opposite force
+      const auto q = static_cast<std::size_t>(own_j[e]);
+      ax -= bfx[q];
+      ay -= bfy[q];
+      at -= rk * bft[q];  // torque -r ft on both grains of the pair
+    }
+    for (; p < pe && I[p] == static_cast<std::int32_t>(k); ++p) {  // k is i
+      const std::size_t q = p - pb;
+      if (J[p] >= end) {  // shared with a later tile: its force waits for phase B
+        cross_force[3 * slot] = bfx[q];
+        cross_force[3 * slot + 1] = bfy[q];
+        cross_force[3 * slot + 2] = bft[q];
+        ++slot;
+        continue;
       }
-      fx[a] = ax;
-      fy[a] = ay;
-      tq[a] = at;
+      ax += bfx[q];
+      ay += bfy[q];
+      at -= rk * bft[q];
     }
+    fx[k] = ax;
+    fy[k] = ay;
+    tq[k] = at;
   }
 }
 

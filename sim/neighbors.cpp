@@ -158,6 +158,22 @@ StepPlan make_step_plan(System& s, std::size_t tile) {
   for (std::size_t p = 0; p < m; ++p) ++plan.pair_start[tile_of(pl.i[p]) + 1];
   std::partial_sum(plan.pair_start.begin(), plan.pair_start.end(), plan.pair_start.begin());
 
+  // Pairs inside a tile, by j (ascending pair order within each grain's list).
+  plan.own_j_start.assign(n + 1, 0);
+  for (std::size_t p = 0; p < m; ++p)
+    if (tile_of(pl.i[p]) == tile_of(pl.j[p])) ++plan.own_j_start[static_cast<std::size_t>(pl.j[p]) + 1];
+  std::partial_sum(plan.own_j_start.begin(), plan.own_j_start.end(), plan.own_j_start.begin());
+  plan.own_j.resize(static_cast<std::size_t>(plan.own_j_start.back()));
+  {
+    std::vector<std::int32_t> at(plan.own_j_start.begin(), plan.own_j_start.end() - 1);
+    for (std::size_t p = 0; p < m; ++p) {
+      const std::size_t t = tile_of(pl.i[p]);
+      if (t == tile_of(pl.j[p]))
+        plan.own_j[static_cast<std::size_t>(at[static_cast<std::size_t>(pl.j[p])]++)] =
+            static_cast<std::int32_t>(p) - plan.pair_start[t];
+    }
+  }
+
   // Cross pairs (j in a later tile than i), listed for both tiles in pair order (2p: the
   // tile's grain is i; 2p + 1: it is j).
   plan.cross_start.assign(tiles + 1, 0);

@@ -73,6 +73,11 @@ struct StepPlan {
   // pair's slot in System::cross_force. Slots follow the list order, so tile t's phase A
   // writes slots [cross_slot_start[t], cross_slot_start[t + 1]) in turn.
   std::vector<std::int32_t> cross_start, cross, cross_slot, cross_slot_start;
+  // The pairs inside a tile in which grain k is j: own_j[own_j_start[k] .. own_j_start[k+1])
+  // hold their offsets in the tile's pair range (p - pair_start[t]), ascending. Phase A sums
+  // each grain's forces in registers from these and from its own run of pairs (as i), in list
+  // order both, instead of adding each pair's force to j through memory.
+  std::vector<std::int32_t> own_j_start, own_j;
   // Grains within one skin of a wall (the only ones that can touch it before the next
   // rebuild), ascending; tile t's are [wall_start[t], wall_start[t+1]).
   std::vector<std::int32_t> wall_grains, wall_start;
