@@ -294,15 +294,13 @@ constexpr std::int32_t kWallPrefetch = 8;
 template <class Law>
 bool tile_finish(System& s, const Law& law, std::size_t t, Finish finish) {
   Grains& g = s.grains;
-  const PairList& pl = s.pairs;
   const StepPlan& plan = s.plan;
   const Model& md = s.model;
-  WallContacts& wc = s.wall;
+  WallRecord* __restrict wr = s.wall_records.rec.data();
   const std::size_t k0 = t * plan.tile, k1 = std::min(g.size(), k0 + plan.tile);
   for (std::int32_t q = plan.cross_start[t]; q < plan.cross_start[t + 1]; ++q) {
     const std::int32_t e = plan.cross[static_cast<std::size_t>(q)];
-    const auto p = static_cast<std::size_t>(e >> 1);
-    const auto k = static_cast<std::size_t>((e & 1) ? pl.j[p] : pl.i[p]);
+    const auto k = static_cast<std::size_t>(e >> 1);
     // The force phase A's kernel computed (pair_fx, pair_fy of the pair).
     const auto slot = static_cast<std::size_t>(plan.cross_slot[static_cast<std::size_t>(q)]);
     const double fx = s.cross_force[3 * slot], fy = s.cross_force[3 * slot + 1], ft = s.cross_force[3 * slot + 2];
@@ -320,27 +318,24 @@ bool tile_finish(System& s, const Law& law, std::size_t t, Finish finish) {
   const std::int32_t wall_end = plan.wall_start[t + 1];
   for (std::int32_t q = plan.wall_start[t]; q < wall_end; ++q) {
     const auto k = static_cast<std::size_t>(plan.wall_grains[static_cast<std::size_t>(q)]);
-    // The wall contacts live in arrays by grain, and the candidates are a sparse 5 % of the
-    // rows: at 1e6 grains every one of their lines comes from memory, unannounced to the
-    // hardware prefetcher. Ask for the lines of the candidate kPrefetch ahead.
+    // The candidates are a sparse 5 % of the grain rows: at 1e6 grains their lines come from
+    // memory, unannounced to the hardware prefetcher (their wall records are one stream).
+    // Ask for the lines of the candidate kPrefetch ahead.
     if (q + kWallPrefetch < wall_end) {
       const auto f = static_cast<std::size_t>(plan.wall_grains[static_cast<std::size_t>(q + kWallPrefetch)]);
-      for (const double* a : {g.wall_spring_bottom.data(), g.wall_spring_top.data(), wc.overlap_bottom.data(),
-                              wc.overlap_top.data(), wc.fn_bottom.data(), wc.ft_bottom.data(), wc.fn_top.data(),
-                              wc.ft_top.data(), g.vx.data(), g.vy.data(), g.omega.data(), g.y.data(), g.radius.data(),
-                              g.mass.data(), g.fx.data(), g.fy.data(), g.torque.data()})
+      for (const double* a : {g.vx.data(), g.vy.data(), g.omega.data(), g.y.data(), g.radius.data(), g.mass.data(),
+                              g.fx.data(), g.fy.data(), g.torque.data()})
         __builtin_prefetch(a + f);
     }
-    const WallResult bot = wall_force<Springs::Increment>(s, k, g.y[k] - yb, vb, +1.0, g.wall_spring_bottom[k],
-                                                          wc.overlap_bottom[k], law);
-    const WallResult top = wall_force<Springs::Increment>(s, k, yt - g.y[k], vt, -1.0, g.wall_spring_top[k],
-                                                          wc.overlap_top[k], law);
-    wc.fn_bottom[k] = bot.fn;
-    wc.ft_bottom[k] = bot.ft;
-    wc.overlap_bottom[k] = bot.overlap;
-    wc.fn_top[k] = top.fn;
-    wc.ft_top[k] = top.ft;
-    wc.overlap_top[k] = top.overlap;
+    WallRecord& w = wr[static_cast<std::size_t>(q)];
+    const WallResult bot = wall_force<Springs::Increment>(s, k, g.y[k] - yb, vb, +1.0, w.spring_bottom, w.overlap_bottom, law);
+    const WallResult top = wall_force<Springs::Increment>(s, k, yt - g.y[k], vt, -1.0, w.spring_top, w.overlap_top, law);
+    w.fn_bottom = bot.fn;
+    w.ft_bottom = bot.ft;
+    w.overlap_bottom = bot.overlap;
+    w.fn_top = top.fn;
+    w.ft_top = top.ft;
+    w.overlap_top = top.overlap;
     g.fx[k] += bot.fx + top.fx;
     g.fy[k] += bot.fy + top.fy;
     g.torque[k] += bot.torque + top.torque;
@@ -492,19 +487,57 @@ void forces_held(System& s, SpringRates* rates) {
   });
 }
 
+// The per-grain wall state of the candidates into their records (WallRecords).
+void pack_wall_records(System& s) {
+  const std::vector<std::int32_t>& cand = s.plan.wall_grains;
+  const Grains& g = s.grains;
+  const WallContacts& wc = s.wall;
+  std::vector<WallRecord>& rec = s.wall_records.rec;
+  rec.resize(cand.size());
+  for (std::size_t q = 0; q < cand.size(); ++q) {
+    const auto k = static_cast<std::size_t>(cand[q]);
+    rec[q] = {g.wall_spring_bottom[k], g.wall_spring_top[k], wc.overlap_bottom[k], wc.overlap_top[k],
+              wc.fn_bottom[k],         wc.ft_bottom[k],        wc.fn_top[k],        wc.ft_top[k]};
+  }
+  s.wall_records.live = true;
+}
+
 template <class Law>
 bool verlet_forces_with(System& s, const Law& law, Finish finish) {
   const Model& md = s.model;
   const PairLaw pair_law{s.walls.width, md.kn, md.kt, s.mu, md.dt, md.gamma_n0, md.gamma_t0, md.tfrac};
   const std::size_t tiles = s.plan.tiles(), n = s.grains.size();
   const bool store_forces = finish != Finish::KickDrift;
+  if (!s.wall_records.live) pack_wall_records(s);
   parallel_tiles(tiles, n, [&](std::size_t t) { tile_pairs(s, law, pair_law, t, store_forces); });
   std::vector<char> moved(tiles, 0);
   parallel_tiles(tiles, n, [&](std::size_t t) { moved[t] = tile_finish(s, law, t, finish); });
+  if (finish != Finish::KickDrift) settle_wall_records(s);
   return std::find(moved.begin(), moved.end(), 1) != moved.end();
 }
 
 }  // namespace
+
+void settle_wall_records(System& s) {
+  if (!s.wall_records.live) return;
+  const std::vector<std::int32_t>& cand = s.plan.wall_grains;
+  Grains& g = s.grains;
+  WallContacts& wc = s.wall;
+  const std::vector<WallRecord>& rec = s.wall_records.rec;
+  for (std::size_t q = 0; q < cand.size(); ++q) {
+    const auto k = static_cast<std::size_t>(cand[q]);
+    const WallRecord& w = rec[q];
+    g.wall_spring_bottom[k] = w.spring_bottom;
+    g.wall_spring_top[k] = w.spring_top;
+    wc.overlap_bottom[k] = w.overlap_bottom;
+    wc.overlap_top[k] = w.overlap_top;
+    wc.fn_bottom[k] = w.fn_bottom;
+    wc.ft_bottom[k] = w.ft_bottom;
+    wc.fn_top[k] = w.fn_top;
+    wc.ft_top[k] = w.ft_top;
+  }
+  s.wall_records.live = false;
+}
 
 bool verlet_forces(System& s, Finish finish) {
   const Model& m = s.model;

@@ -5,6 +5,8 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <tuple>
+#include <utility>
 
 #include "sim/system.hpp"
 
@@ -145,9 +147,13 @@ void build_neighbors(System& s) {
 }
 
 StepPlan make_step_plan(System& s, std::size_t tile) {
+  settle_wall_records(s);  // indexed by the candidates this plan replaces
   const PairList& pl = s.pairs;
   Grains& gr = s.grains;
   const std::size_t n = gr.size(), m = pl.size();
+  // Grain rows are int32 and the shared-pair entries 2k + 1 (StepPlan::cross).
+  if (n >= (std::size_t{1} << 30))
+    throw std::invalid_argument("the step plan takes fewer than 2^30 grains, not " + std::to_string(n));
   StepPlan plan;
   plan.tile = std::max<std::size_t>(1, tile);
   const std::size_t tiles = n == 0 ? 0 : (n + plan.tile - 1) / plan.tile;
@@ -174,8 +180,8 @@ StepPlan make_step_plan(System& s, std::size_t tile) {
     }
   }
 
-  // Cross pairs (j in a later tile than i), listed for both tiles in pair order (2p: the
-  // tile's grain is i; 2p + 1: it is j).
+  // Cross pairs (j in a later tile than i), listed for both tiles (2k: the tile's grain k is
+  // the pair's i; 2k + 1: it is j), by grain and, for each grain, in pair order.
   plan.cross_start.assign(tiles + 1, 0);
   for (std::size_t p = 0; p < m; ++p)
     if (tile_of(pl.i[p]) != tile_of(pl.j[p])) {
@@ -192,12 +198,24 @@ StepPlan make_step_plan(System& s, std::size_t tile) {
     if (tile_of(pl.i[p]) != tile_of(pl.j[p])) {
       const auto ei = static_cast<std::size_t>(fill[tile_of(pl.i[p])]++);
       const auto ej = static_cast<std::size_t>(fill[tile_of(pl.j[p])]++);
-      plan.cross[ei] = static_cast<std::int32_t>(2 * p);
-      plan.cross[ej] = static_cast<std::int32_t>(2 * p + 1);
+      plan.cross[ei] = 2 * pl.i[p];
+      plan.cross[ej] = 2 * pl.j[p] + 1;
       plan.cross_slot[ei] = plan.cross_slot[ej] = slot++;
       ++plan.cross_slot_start[tile_of(pl.i[p]) + 1];
     }
   std::partial_sum(plan.cross_slot_start.begin(), plan.cross_slot_start.end(), plan.cross_slot_start.begin());
+  // Each tile's entries by grain (stable: pair order within a grain, the order of its sum), so
+  // that phase B walks the tile's grain rows forwards.
+  {
+    std::vector<std::pair<std::int32_t, std::int32_t>> entries;
+    for (std::size_t t = 0; t < tiles; ++t) {
+      const auto b = static_cast<std::size_t>(plan.cross_start[t]), e = static_cast<std::size_t>(plan.cross_start[t + 1]);
+      entries.clear();
+      for (std::size_t q = b; q < e; ++q) entries.emplace_back(plan.cross[q], plan.cross_slot[q]);
+      std::stable_sort(entries.begin(), entries.end(), [](const auto& x, const auto& y) { return (x.first >> 1) < (y.first >> 1); });
+      for (std::size_t q = b; q < e; ++q) std::tie(plan.cross[q], plan.cross_slot[q]) = entries[q - b];
+    }
+  }
   s.cross_force.assign(3 * static_cast<std::size_t>(slot), 0.0);
 
   // Wall candidates: grains within one skin of a wall. Until the next rebuild no grain moves

@@ -59,6 +59,22 @@ struct WallContacts {
   std::vector<double> fn_top, ft_top, overlap_top;
 };
 
+// The wall contacts of the wall candidates (StepPlan::wall_grains), packed in the candidates'
+// order: one 64-byte record each instead of eight per-grain arrays touched at a sparse 5 % of
+// their rows (at 1e6 grains, eight cache misses per candidate and step). The records are the
+// state only inside the step loop: verlet_forces packs them from the per-grain arrays
+// (Grains::wall_spring_*, WallContacts) when they are not live, and writes them back after any
+// step but one inside a batch (Finish::KickDrift); make_step_plan writes them back before it
+// changes the candidates. Everything outside the step loop reads and writes the per-grain
+// arrays only.
+struct alignas(64) WallRecord {
+  double spring_bottom, spring_top, overlap_bottom, overlap_top, fn_bottom, ft_bottom, fn_top, ft_top;
+};
+struct WallRecords {
+  std::vector<WallRecord> rec;  // by wall candidate
+  bool live = false;            // rec holds the state (the per-grain arrays are behind)
+};
+
 // How the step loop walks the list, derived from it at each rebuild (sim/neighbors.cpp).
 // Grains are cut into tiles of `tile` consecutive rows, a fixed size that does not depend on
 // the thread count. Each grain sums its forces in one fixed order: the pairs of its own tile
@@ -68,10 +84,11 @@ struct WallContacts {
 struct StepPlan {
   std::size_t tile = 1;                      // grains per tile
   std::vector<std::int32_t> pair_start;      // tile t's pairs (i in t): [pair_start[t], pair_start[t+1])
-  // Pairs whose grains lie in different tiles, listed under both tiles in list order:
-  // entry 2p (the tile's grain is i of pair p) or 2p + 1 (it is j), and beside each entry the
-  // pair's slot in System::cross_force. Slots follow the list order, so tile t's phase A
-  // writes slots [cross_slot_start[t], cross_slot_start[t + 1]) in turn.
+  // Pairs whose grains lie in different tiles, listed under both tiles: entry 2k (the tile's
+  // grain k is i of the pair) or 2k + 1 (it is j; so k < 2^30), by grain and, for each grain,
+  // in list order; beside each entry the pair's slot in System::cross_force. Slots follow the
+  // list order, so tile t's phase A writes slots [cross_slot_start[t], cross_slot_start[t + 1])
+  // in turn.
   std::vector<std::int32_t> cross_start, cross, cross_slot, cross_slot_start;
   // The pairs inside a tile in which grain k is j: own_j[own_j_start[k] .. own_j_start[k+1])
   // hold their offsets in the tile's pair range (p - pair_start[t]), ascending. Phase A sums
@@ -90,6 +107,7 @@ struct System {
   Walls walls;
   PairList pairs;
   WallContacts wall;
+  WallRecords wall_records;
   StepPlan plan;
   double mu = 0;                 // Coulomb coefficient in force now (protocol phase)
   std::int64_t step = 0;
@@ -134,6 +152,8 @@ bool walls_moved(const System& s);
 // The step plan of the current list for tiles of `tile` grains (build_neighbors calls it with
 // tile_grains()); also clears the wall contacts of grains that are not wall candidates.
 StepPlan make_step_plan(System& s, std::size_t tile);
+// Write live wall records (WallRecords) back to the per-grain arrays; nothing if not live.
+void settle_wall_records(System& s);
 // Grains per tile of the step plan (default 1024). Tests lower it so that small systems
 // exercise the tiled scatter; results depend on it (the order of sums), not on threads.
 std::size_t& tile_grains();
