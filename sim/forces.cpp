@@ -16,6 +16,7 @@
 // once per call: the linear law has the vectorised pair kernel, Hertz-Mindlin a scalar one with
 // the same outputs. The ODE integrators take the linear law only.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <type_traits>
@@ -487,18 +488,31 @@ void forces_held(System& s, SpringRates* rates) {
   });
 }
 
+// Each field of a wall record beside the per-grain array it mirrors.
+struct WallField {
+  double WallRecord::*field;
+  std::vector<double>* by_grain;
+};
+std::array<WallField, 8> wall_fields(System& s) {
+  Grains& g = s.grains;
+  WallContacts& wc = s.wall;
+  return {{{&WallRecord::spring_bottom, &g.wall_spring_bottom},
+           {&WallRecord::spring_top, &g.wall_spring_top},
+           {&WallRecord::overlap_bottom, &wc.overlap_bottom},
+           {&WallRecord::overlap_top, &wc.overlap_top},
+           {&WallRecord::fn_bottom, &wc.fn_bottom},
+           {&WallRecord::ft_bottom, &wc.ft_bottom},
+           {&WallRecord::fn_top, &wc.fn_top},
+           {&WallRecord::ft_top, &wc.ft_top}}};
+}
+
 // The per-grain wall state of the candidates into their records (WallRecords).
 void pack_wall_records(System& s) {
   const std::vector<std::int32_t>& cand = s.plan.wall_grains;
-  const Grains& g = s.grains;
-  const WallContacts& wc = s.wall;
   std::vector<WallRecord>& rec = s.wall_records.rec;
   rec.resize(cand.size());
-  for (std::size_t q = 0; q < cand.size(); ++q) {
-    const auto k = static_cast<std::size_t>(cand[q]);
-    rec[q] = {g.wall_spring_bottom[k], g.wall_spring_top[k], wc.overlap_bottom[k], wc.overlap_top[k],
-              wc.fn_bottom[k],         wc.ft_bottom[k],        wc.fn_top[k],        wc.ft_top[k]};
-  }
+  for (const WallField& f : wall_fields(s))
+    for (std::size_t q = 0; q < cand.size(); ++q) rec[q].*f.field = (*f.by_grain)[static_cast<std::size_t>(cand[q])];
   s.wall_records.live = true;
 }
 
@@ -521,21 +535,9 @@ bool verlet_forces_with(System& s, const Law& law, Finish finish) {
 void settle_wall_records(System& s) {
   if (!s.wall_records.live) return;
   const std::vector<std::int32_t>& cand = s.plan.wall_grains;
-  Grains& g = s.grains;
-  WallContacts& wc = s.wall;
   const std::vector<WallRecord>& rec = s.wall_records.rec;
-  for (std::size_t q = 0; q < cand.size(); ++q) {
-    const auto k = static_cast<std::size_t>(cand[q]);
-    const WallRecord& w = rec[q];
-    g.wall_spring_bottom[k] = w.spring_bottom;
-    g.wall_spring_top[k] = w.spring_top;
-    wc.overlap_bottom[k] = w.overlap_bottom;
-    wc.overlap_top[k] = w.overlap_top;
-    wc.fn_bottom[k] = w.fn_bottom;
-    wc.ft_bottom[k] = w.ft_bottom;
-    wc.fn_top[k] = w.fn_top;
-    wc.ft_top[k] = w.ft_top;
-  }
+  for (const WallField& f : wall_fields(s))
+    for (std::size_t q = 0; q < cand.size(); ++q) (*f.by_grain)[static_cast<std::size_t>(cand[q])] = rec[q].*f.field;
   s.wall_records.live = false;
 }
 
