@@ -149,8 +149,8 @@ template <bool kStoreForces>
     ft = touching ? ft : 0.0;
     s = touching ? s : 0.0;
     SPRING[p] = s;
-    OV[p] = ov;
     if constexpr (kStoreForces) {
+      OV[p] = ov;
       FN[p] = fn;
       FT[p] = ft;
     }
@@ -523,6 +523,8 @@ bool verlet_forces_with(System& s, const Law& law, Finish finish) {
   const std::size_t tiles = s.plan.tiles(), n = s.grains.size();
   const bool store_forces = finish != Finish::KickDrift;
   if (!s.wall_records.live) pack_wall_records(s);
+  // The linear kernel of a step inside a batch leaves fn, ft and the overlap as they were.
+  s.pairs.outputs_stale = !store_forces && std::is_same_v<Law, LinearLaw>;
   parallel_tiles(tiles, n, [&](std::size_t t) { tile_pairs(s, law, pair_law, t, store_forces); });
   std::vector<char> moved(tiles, 0);
   parallel_tiles(tiles, n, [&](std::size_t t) { moved[t] = tile_finish(s, law, t, finish); });

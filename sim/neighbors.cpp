@@ -106,14 +106,18 @@ void build_neighbors(System& s) {
   // History: both lists are sorted by (i, j), so one merge carries every spring and current
   // contact force over. Every pair in contact is in both lists (no grain moved more than
   // skin/2), so nothing in force is lost; pairs apart start from zero, as on a restore.
+  // Inside a batch the overlaps are stale (PairList::outputs_stale) and cannot tell which
+  // pairs touch: then every matched pair carries its values over (the spring of a pair apart
+  // is 0 already; fn, ft and overlap are rewritten before anything reads them).
   const std::size_t m = next.size();
   for (auto* v : {&next.spring, &next.fn, &next.ft, &next.overlap}) v->assign(m, 0.0);
   const PairList& old = s.pairs;
+  next.outputs_stale = old.outputs_stale;
   for (std::size_t p = 0, q = 0; p < m && q < old.size();) {
     if (old.i[q] < next.i[p] || (old.i[q] == next.i[p] && old.j[q] < next.j[p])) {
       ++q;
     } else if (old.i[q] == next.i[p] && old.j[q] == next.j[p]) {
-      if (old.overlap[q] > 0.0) {
+      if (old.outputs_stale || old.overlap[q] > 0.0) {
         next.spring[p] = old.spring[q];
         next.fn[p] = old.fn[q];
         next.ft[p] = old.ft[q];

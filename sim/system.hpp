@@ -14,7 +14,8 @@ namespace gs {
 
 // Verlet list: candidate pairs (i < j) within r_i + r_j + skin, sorted by (i, j), with the
 // history of each pair (tangential spring) and its per-step results. Non-contact pairs carry
-// spring = 0 and zero forces, so forces do not depend on which extra pairs the list holds.
+// spring = 0 and zero forces, so forces do not depend on which extra pairs the list holds
+// (Verlet's kernels write spring = 0 for a pair apart at every evaluation).
 struct PairList {
   std::vector<std::int32_t> i, j;
   std::vector<double> spring;             // tangential spring [m] (history)
@@ -23,6 +24,10 @@ struct PairList {
   // Written by compute_forces:
   std::vector<double> fn, ft;             // normal / tangential force on i [N/m]
   std::vector<double> overlap;            // xi [m] (<= 0: apart)
+  // fn, ft and overlap are those of an earlier step: the last evaluation was the linear law's
+  // inside a batch (Finish::KickDrift), which writes only the springs. Nothing reads them
+  // before the batch's last step rewrites them; a rebuild inside the batch carries them over.
+  bool outputs_stale = false;
   // The unit normal is not stored: it is a function of the positions, which do not change
   // between a force evaluation and the end of the step; pair_geometry() recomputes it with the
   // kernel's own expressions (16 bytes per pair less to write and to hold).
@@ -166,7 +171,7 @@ void compute_forces(System& s);
 // (advance_steps, between two steps of a batch). Returns, for KickDrift, whether the skin
 // criterion asks for a rebuild; false otherwise. A KickDrift step is followed by another step
 // before anything can look at it, so under the linear law it skips the per-pair outputs
-// PairList::fn and ::ft (the springs and overlaps, which the law and the history merge read,
+// PairList::fn, ::ft and ::overlap (PairList::outputs_stale; the springs, which the law reads,
 // are always written): they are fresh after the batch's last step.
 enum class Finish { None, HalfKick, KickDrift };
 bool verlet_forces(System& s, Finish finish);
