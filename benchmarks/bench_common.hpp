@@ -55,12 +55,13 @@ inline std::size_t bytes_held(const System& s) {
                         &g.torque, &g.wall_spring_bottom, &g.wall_spring_top, &s.wall.fn_bottom, &s.wall.ft_bottom,
                         &s.wall.overlap_bottom, &s.wall.fn_top, &s.wall.ft_top, &s.wall.overlap_top, &s.x_ref,
                         &s.y_ref, &s.r_omega, &s.pairs.spring, &s.pairs.crit, &s.pairs.rsum, &s.pairs.fn, &s.pairs.ft,
-                        &s.pairs.overlap})
+                        &s.pairs.overlap, &s.cross_force})
     b += bytes(*v);
   for (const auto* v : {&s.pairs.i, &s.pairs.j, &s.plan.pair_start, &s.plan.cross_start, &s.plan.cross,
+                        &s.plan.cross_slot, &s.plan.cross_slot_start, &s.plan.own_j_start, &s.plan.own_j,
                         &s.plan.wall_grains, &s.plan.wall_start})
     b += bytes(*v);
-  return b;
+  return b + bytes(s.wall_records.rec);
 }
 
 // Peak resident memory of the process so far [bytes] (Linux: ru_maxrss in KiB).
