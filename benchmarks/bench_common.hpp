@@ -58,7 +58,7 @@ inline std::size_t bytes_held(const System& s) {
                         &s.pairs.overlap, &s.cross_force})
     b += bytes(*v);
   for (const auto* v : {&s.pairs.i, &s.pairs.j, &s.plan.pair_start, &s.plan.cross_start, &s.plan.cross,
-                        &s.plan.cross_slot, &s.plan.cross_slot_start, &s.plan.own_j_start, &s.plan.own_j,
+                        &s.plan.cross_slot, &s.plan.cross_slot_start, &s.plan.own_start, &s.plan.own, &s.plan.cross_q,
                         &s.plan.wall_grains, &s.plan.wall_start})
     b += bytes(*v);
   return b + bytes(s.wall_records.rec);

@@ -214,10 +214,10 @@ void pair_chunk_hertz(System& s, const HertzMindlinLaw& law, std::size_t p0, std
 }
 
 // Phase A of tile t: its pairs' forces, and the sums over the pairs inside the tile.
-// The kernel fills the tile's force buffers chunk by chunk; then each grain of the tile, in
-// ascending order, sums in registers the pairs in which it is j (own_j: all of them come
-// before its own run, since the list is sorted by i) and then its own run as i, both in list
-// order: the additions of adding each pair to both grains in list order, without a store and
+// The kernel fills the tile's force buffers chunk by chunk; the pairs shared with a later tile
+// copy theirs to their slots; then each grain of the tile sums in registers, in one loop, the
+// pairs in which it is j and then those in which it is i (StepPlan::own, list order in each
+// part): the additions of adding each pair to both grains in list order, without a store and
 // reload of fx[j] per pair, and each grain's forces written once (no zeroing pass).
 template <class Law>
 void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t t, bool store_forces) {
@@ -230,7 +230,6 @@ void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t 
   const double* __restrict r = g.radius.data();
   const std::int32_t* I = s.pairs.i.data();
   const std::int32_t* J = s.pairs.j.data();
-  const auto end = static_cast<std::int32_t>(k1);
   const auto pb = static_cast<std::size_t>(plan.pair_start[t]);
   const auto pe = static_cast<std::size_t>(plan.pair_start[t + 1]);
   const std::size_t np = pe - pb;
@@ -252,32 +251,30 @@ void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t 
       pair_chunk_hertz(s, law, p0, p1, bfx + q0, bfy + q0, bft + q0);
     }
   }
+  // Pairs shared with a later tile: their forces wait for phase B.
   double* __restrict cross_force = s.cross_force.data();
-  auto slot = static_cast<std::size_t>(plan.cross_slot_start[t]);
-  const std::int32_t* __restrict own_j = plan.own_j.data();
-  const std::int32_t* __restrict own_j_start = plan.own_j_start.data();
-  std::size_t p = pb;
+  const std::int32_t* __restrict cross_q = plan.cross_q.data();
+  for (auto slot = static_cast<std::size_t>(plan.cross_slot_start[t]); slot < static_cast<std::size_t>(plan.cross_slot_start[t + 1]); ++slot) {
+    const auto q = static_cast<std::size_t>(cross_q[slot]);
+    cross_force[3 * slot] = bfx[q];
+    cross_force[3 * slot + 1] = bfy[q];
+    cross_force[3 * slot + 2] = bft[q];
+  }
+  const std::int32_t* __restrict own = plan.own.data();
+  const std::int32_t* __restrict own_start = plan.own_start.data();
   for (std::size_t k = k0; k < k1; ++k) {
     double ax = 0.0, ay = 0.0, at = 0.0;
     const double rk = r[k];
-    for (std::int32_t e = own_j_start[k]; e < own_j_start[k + 1]; ++e) {  // k is j: opposite force
-      const auto q = static_cast<std::size_t>(own_j[e]);
-      ax -= bfx[q];
-      ay -= bfy[q];
-      at -= rk * bft[q];  // torque -r ft on both grains of the pair
-    }
-    for (; p < pe && I[p] == static_cast<std::int32_t>(k); ++p) {  // k is i
-      const std::size_t q = p - pb;
-      if (J[p] >= end) {  // shared with a later tile: its force waits for phase B
-        cross_force[3 * slot] = bfx[q];
-        cross_force[3 * slot + 1] = bfy[q];
-        cross_force[3 * slot + 2] = bft[q];
-        ++slot;
-        continue;
+    for (std::int32_t e = own_start[k]; e < own_start[k + 1]; ++e) {
+      const auto q = static_cast<std::size_t>(own[e] >> 1);
+      double vx = bfx[q], vy = bfy[q];
+      if (own[e] & 1) {  // k is j: the opposite force (a - b is a + (-b), bit for bit)
+        vx = -vx;
+        vy = -vy;
       }
-      ax += bfx[q];
-      ay += bfy[q];
-      at -= rk * bft[q];
+      ax += vx;
+      ay += vy;
+      at -= rk * bft[q];  // torque -r ft on both grains of the pair
     }
     fx[k] = ax;
     fy[k] = ay;

@@ -168,19 +168,26 @@ StepPlan make_step_plan(System& s, std::size_t tile) {
   for (std::size_t p = 0; p < m; ++p) ++plan.pair_start[tile_of(pl.i[p]) + 1];
   std::partial_sum(plan.pair_start.begin(), plan.pair_start.end(), plan.pair_start.begin());
 
-  // Pairs inside a tile, by j (ascending pair order within each grain's list).
-  plan.own_j_start.assign(n + 1, 0);
+  // Each grain's pairs inside its tile: first those in which it is j (entry 2q + 1, q the
+  // pair's offset in the tile's range), then its own run as i (entry 2q), both in pair order.
+  plan.own_start.assign(n + 1, 0);
   for (std::size_t p = 0; p < m; ++p)
-    if (tile_of(pl.i[p]) == tile_of(pl.j[p])) ++plan.own_j_start[static_cast<std::size_t>(pl.j[p]) + 1];
-  std::partial_sum(plan.own_j_start.begin(), plan.own_j_start.end(), plan.own_j_start.begin());
-  plan.own_j.resize(static_cast<std::size_t>(plan.own_j_start.back()));
+    if (tile_of(pl.i[p]) == tile_of(pl.j[p])) {
+      ++plan.own_start[static_cast<std::size_t>(pl.i[p]) + 1];
+      ++plan.own_start[static_cast<std::size_t>(pl.j[p]) + 1];
+    }
+  std::partial_sum(plan.own_start.begin(), plan.own_start.end(), plan.own_start.begin());
+  plan.own.resize(static_cast<std::size_t>(plan.own_start.back()));
   {
-    std::vector<std::int32_t> at(plan.own_j_start.begin(), plan.own_j_start.end() - 1);
+    std::vector<std::int32_t> at(plan.own_start.begin(), plan.own_start.end() - 1);
+    // All pairs with j = k precede k's own run in the list, so one pass in pair order fills
+    // each grain's entries j-side first.
     for (std::size_t p = 0; p < m; ++p) {
       const std::size_t t = tile_of(pl.i[p]);
-      if (t == tile_of(pl.j[p]))
-        plan.own_j[static_cast<std::size_t>(at[static_cast<std::size_t>(pl.j[p])]++)] =
-            static_cast<std::int32_t>(p) - plan.pair_start[t];
+      if (t != tile_of(pl.j[p])) continue;
+      const std::int32_t q = static_cast<std::int32_t>(p) - plan.pair_start[t];
+      plan.own[static_cast<std::size_t>(at[static_cast<std::size_t>(pl.j[p])]++)] = 2 * q + 1;
+      plan.own[static_cast<std::size_t>(at[static_cast<std::size_t>(pl.i[p])]++)] = 2 * q;
     }
   }
 
@@ -205,6 +212,7 @@ StepPlan make_step_plan(System& s, std::size_t tile) {
       plan.cross[ei] = 2 * pl.i[p];
       plan.cross[ej] = 2 * pl.j[p] + 1;
       plan.cross_slot[ei] = plan.cross_slot[ej] = slot++;
+      plan.cross_q.push_back(static_cast<std::int32_t>(p) - plan.pair_start[tile_of(pl.i[p])]);
       ++plan.cross_slot_start[tile_of(pl.i[p]) + 1];
     }
   std::partial_sum(plan.cross_slot_start.begin(), plan.cross_slot_start.end(), plan.cross_slot_start.begin());

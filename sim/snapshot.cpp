@@ -207,8 +207,9 @@ Restored restore_from(const ckpt::Checkpoint& c, bool take, const Config& cfg, c
   s.mu = pg.real("mu_now", pw);
   s.step = pg.integer("step", pw);
   s.time = pg.real("time", pw);
-  build_neighbors(s);
-
+  // The contact history first, in its compact form (int32 rows, no normals), with the
+  // checkpoint's contact columns given up where the caller allows: the neighbour build below
+  // is the restore's peak of memory, and these columns would double its contact part.
   const ckpt::Group& cg = c.group("state/contacts");
   const std::string cw = "/state/contacts";
   const auto& ci = cg.integers("i", cw);
@@ -234,8 +235,12 @@ Restored restore_from(const ckpt::Checkpoint& c, bool take, const Config& cfg, c
     h.i.push_back(static_cast<std::int32_t>(ci[q]));
     h.j.push_back(static_cast<std::int32_t>(cj[q]));
   }
-  if (take)
+  if (take) {
     for (const char* name : {"i", "j"}) std::vector<std::int64_t>().swap(const_cast<std::vector<std::int64_t>&>(cg.integers(name, cw)));
+    for (const char* name : {"normal_x", "normal_y"})
+      std::vector<double>().swap(const_cast<std::vector<double>&>(cg.doubles(name, cw)));
+  }
+  build_neighbors(s);
   try {
     set_history(s, h);
   } catch (const std::invalid_argument& e) {

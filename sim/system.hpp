@@ -95,11 +95,14 @@ struct StepPlan {
   // list order, so tile t's phase A writes slots [cross_slot_start[t], cross_slot_start[t + 1])
   // in turn.
   std::vector<std::int32_t> cross_start, cross, cross_slot, cross_slot_start;
-  // The pairs inside a tile in which grain k is j: own_j[own_j_start[k] .. own_j_start[k+1])
-  // hold their offsets in the tile's pair range (p - pair_start[t]), ascending. Phase A sums
-  // each grain's forces in registers from these and from its own run of pairs (as i), in list
-  // order both, instead of adding each pair's force to j through memory.
-  std::vector<std::int32_t> own_j_start, own_j;
+  // The pairs inside a tile of each grain k: own[own_start[k] .. own_start[k + 1]) holds
+  // first those in which k is j (entry 2q + 1, q the pair's offset in the tile's range
+  // [pair_start[t], pair_start[t + 1])), then those in which it is i (entry 2q), each part in
+  // list order: the order in which adding each pair to both grains in list order adds them.
+  // Phase A sums each grain's forces in registers from these.
+  std::vector<std::int32_t> own_start, own;
+  // Beside each shared-pair slot, the pair's offset in the range of its i's tile.
+  std::vector<std::int32_t> cross_q;
   // Grains within one skin of a wall (the only ones that can touch it before the next
   // rebuild), ascending; tile t's are [wall_start[t], wall_start[t+1]).
   std::vector<std::int32_t> wall_grains, wall_start;
