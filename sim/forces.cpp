@@ -522,9 +522,14 @@ bool verlet_forces_with(System& s, const Law& law, Finish finish) {
   if (!s.wall_records.live) pack_wall_records(s);
   // The linear kernel of a step inside a batch leaves fn, ft and the overlap as they were.
   s.pairs.outputs_stale = !store_forces && std::is_same_v<Law, LinearLaw>;
-  parallel_tiles(tiles, n, [&](std::size_t t) { tile_pairs(s, law, pair_law, t, store_forces); });
+  // Phase B of a tile needs phase A of the tiles that compute its pairs (its own and earlier
+  // ones: a pair belongs to its i's tile, j > i), and phase A of a tile reads only grains of
+  // that tile and later ones (the j of its pairs), which no earlier tile's phase B moves. So
+  // each tile's phase B can follow its phase A at once, while the tile's grains are in cache.
   std::vector<char> moved(tiles, 0);
-  parallel_tiles(tiles, n, [&](std::size_t t) { moved[t] = tile_finish(s, law, t, finish); });
+  parallel_tile_pipeline(
+      tiles, n, s.plan.first_a, [&](std::size_t t) { tile_pairs(s, law, pair_law, t, store_forces); },
+      [&](std::size_t t) { moved[t] = tile_finish(s, law, t, finish); });
   if (finish != Finish::KickDrift) settle_wall_records(s);
   return std::find(moved.begin(), moved.end(), 1) != moved.end();
 }

@@ -205,6 +205,8 @@ StepPlan make_step_plan(System& s, std::size_t tile) {
   plan.cross_slot_start.assign(tiles + 1, 0);
   std::vector<std::int32_t> fill(plan.cross_start.begin(), plan.cross_start.end() - 1);
   std::int32_t slot = 0;
+  plan.first_a.resize(tiles);
+  std::iota(plan.first_a.begin(), plan.first_a.end(), 0);
   for (std::size_t p = 0; p < m; ++p)
     if (tile_of(pl.i[p]) != tile_of(pl.j[p])) {
       const auto ei = static_cast<std::size_t>(fill[tile_of(pl.i[p])]++);
@@ -214,6 +216,8 @@ StepPlan make_step_plan(System& s, std::size_t tile) {
       plan.cross_slot[ei] = plan.cross_slot[ej] = slot++;
       plan.cross_q.push_back(static_cast<std::int32_t>(p) - plan.pair_start[tile_of(pl.i[p])]);
       ++plan.cross_slot_start[tile_of(pl.i[p]) + 1];
+      auto& first = plan.first_a[tile_of(pl.j[p])];
+      first = std::min(first, static_cast<std::int32_t>(tile_of(pl.i[p])));
     }
   std::partial_sum(plan.cross_slot_start.begin(), plan.cross_slot_start.end(), plan.cross_slot_start.begin());
   // Each tile's entries by grain (stable: pair order within a grain, the order of its sum), so

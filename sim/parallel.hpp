@@ -4,6 +4,8 @@
 // the same bits). Small loops and one-thread runs stay serial: an OpenMP region costs a few
 // microseconds of synchronisation even with one thread, more than a small system's step.
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 #if defined(_OPENMP)
 #include <omp.h>
 #endif
@@ -42,6 +44,40 @@ inline void parallel_tiles(std::size_t tiles, std::size_t grains, F&& body) {
 #endif
   (void)grains;
   for (std::size_t t = 0; t < tiles; ++t) body(t);
+}
+
+// Two phases per tile, a(t) then b(t), where b(t) may run once a has run for every tile in
+// [first_a[t], t] (first_a[t] <= t), and a(t) touches nothing that b of an earlier tile
+// changes. Each thread takes a contiguous block of tiles and runs a(t), b(t) tile by tile
+// (the tile's data still in cache), except that b waits for a barrier where first_a[t]
+// lies in an earlier thread's block. Serial: a(0), b(0), a(1), b(1), ...
+template <class A, class B>
+inline void parallel_tile_pipeline(std::size_t tiles, std::size_t grains, const std::vector<std::int32_t>& first_a,
+                                   A&& a, B&& b) {
+#if defined(_OPENMP)
+  if (grains >= parallel_min_iterations() && tiles > 1 && omp_get_max_threads() > 1) {
+#pragma omp parallel
+    {
+      const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+      const auto id = static_cast<std::size_t>(omp_get_thread_num());
+      const std::size_t b0 = tiles * id / nt, b1 = tiles * (id + 1) / nt;
+      for (std::size_t t = b0; t < b1; ++t) {
+        a(t);
+        if (static_cast<std::size_t>(first_a[t]) >= b0) b(t);
+      }
+#pragma omp barrier
+      for (std::size_t t = b0; t < b1; ++t)
+        if (static_cast<std::size_t>(first_a[t]) < b0) b(t);
+    }
+    return;
+  }
+#endif
+  (void)grains;
+  (void)first_a;
+  for (std::size_t t = 0; t < tiles; ++t) {
+    a(t);
+    b(t);
+  }
 }
 
 }  // namespace gs

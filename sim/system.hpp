@@ -103,6 +103,9 @@ struct StepPlan {
   std::vector<std::int32_t> own_start, own;
   // Beside each shared-pair slot, the pair's offset in the range of its i's tile.
   std::vector<std::int32_t> cross_q;
+  // The first tile whose phase A computes a pair of tile t (its i's tile; t itself if none
+  // comes from an earlier tile): phase B of t may run once phase A of [first_a[t], t] has.
+  std::vector<std::int32_t> first_a;
   // Grains within one skin of a wall (the only ones that can touch it before the next
   // rebuild), ascending; tile t's are [wall_start[t], wall_start[t+1]).
   std::vector<std::int32_t> wall_grains, wall_start;

@@ -4,9 +4,12 @@
 // copy feels exactly the forces of the source, across the periodic seam too.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <thread>
 #include <variant>
 
 #include "sim/measure.hpp"
@@ -64,6 +67,35 @@ TEST(Tiles, AnyThreadCountGivesTheSameBitsWithPairsAcrossTiles) {
   EXPECT_EQ(one.grains.torque, two.grains.torque);
   EXPECT_EQ(one.pairs.spring, two.pairs.spring);
   EXPECT_EQ(one.wall.fn_bottom, two.wall.fn_bottom);
+}
+
+// The schedule of the step loop's two phases (parallel_tile_pipeline): phase B of tile t only
+// after phase A of every tile in [first_a[t], t], on any thread count. A tile at the end of
+// the first thread's block is slow on purpose, so a phase B of the next block that did not
+// wait for the barrier would run before it.
+TEST(Tiles, PhaseBOfATileRunsAfterPhaseAOfEveryTileThatComputesItsPairs) {
+  Knobs knobs;
+  parallel_min_iterations() = 1;
+  const std::size_t tiles = 8;
+  std::vector<std::int32_t> first_a = {0, 0, 1, 3, 3, 2, 6, 0};  // as StepPlan::first_a
+  for (int threads : {1, 2, 3}) {
+    set_threads(threads);
+    std::atomic<int> clock{0};
+    std::vector<int> at_a(tiles, -1), at_b(tiles, -1);
+    parallel_tile_pipeline(
+        tiles, 1 << 20, first_a,
+        [&](std::size_t t) {
+          if (t == 3) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+          at_a[t] = clock++;
+        },
+        [&](std::size_t t) { at_b[t] = clock++; });
+    for (std::size_t t = 0; t < tiles; ++t) {
+      ASSERT_GE(at_b[t], 0) << "phase B of tile " << t << " never ran (" << threads << " threads)";
+      for (auto u = static_cast<std::size_t>(first_a[t]); u <= t; ++u)
+        EXPECT_GT(at_b[t], at_a[u]) << "tile " << t << "'s phase B before tile " << u << "'s phase A, " << threads
+                                    << " threads";
+    }
+  }
 }
 
 TEST(Tiles, TileSizeChangesOnlyRoundOff) {
