@@ -1,11 +1,14 @@
 // Contact forces, in the fixed summation order of the step plan (system.hpp, StepPlan), so any
 // thread count gives the same bits:
-//   phase A (per tile, tiles in parallel): each pair of the tile computes its force (a
-//     branch-free loop over chunks of pairs, which the compiler vectorises), and the pairs
-//     with both grains in the tile are added to both grains at once, in list order;
+//   phase A (per tile): each pair of the tile computes its force (a branch-free loop over the
+//     tile's pairs, which the compiler vectorises, into the tile's buffers), and each grain of
+//     the tile sums its pairs inside the tile in list order, in registers;
 //   phase B (per tile): the tile's grains add their pairs shared with other tiles (computed in
 //     phase A) in list order, then their walls (wall candidates only), then the background drag;
-//     in the step loop also the second half kick.
+//     in the step loop also the second half kick (and, inside a batch, the next first half
+//     kick and drift).
+// Each tile's phase B follows its phase A at once (parallel_tile_pipeline), the tile's data
+// still in cache; threads take contiguous blocks of tiles.
 // A listed pair that is apart adds exactly +0.0 (and keeps spring 0), which changes no sum.
 //
 // Two spring policies share the law of contact_law.hpp: Verlet's incremental update (s += vt
@@ -94,10 +97,6 @@ inline WallResult wall_force(const System& s, std::size_t k, double gap, double 
 // ---------------------------------------------------------------------------------------------
 // Verlet's kernels.
 
-// Pairs per chunk of phase A: the chunk's forces wait in three small buffers (6 KiB, in L1)
-// between the vectorised force loop and the serial scatter.
-constexpr std::size_t kChunk = 256;
-
 // The scalars of the pair kernel (the arrays are its parameters: GCC honours __restrict on
 // parameters, which lets it vectorise the indexed loads).
 struct PairLaw {
@@ -108,7 +107,7 @@ struct PairLaw {
 
 // Pairs [p0, p1): kinematics, the law of contact_law.hpp (linear_spring_dashpot, written with
 // selects instead of branches: the same operations in the same order for pairs in contact),
-// the per-pair results, and the force on i and the tangential force into the chunk buffers.
+// the per-pair results, and the force on i and the tangential force into the tile's buffers.
 template <bool kStoreForces>
 [[gnu::always_inline]] inline void pair_chunk_body(const std::int32_t* __restrict I, const std::int32_t* __restrict J,
                           const double* __restrict X, const double* __restrict Y, const double* __restrict VX,
@@ -214,7 +213,7 @@ void pair_chunk_hertz(System& s, const HertzMindlinLaw& law, std::size_t p0, std
 }
 
 // Phase A of tile t: its pairs' forces, and the sums over the pairs inside the tile.
-// The kernel fills the tile's force buffers chunk by chunk; the pairs shared with a later tile
+// The kernel fills the tile's force buffers in one call; the pairs shared with a later tile
 // copy theirs to their slots; then each grain of the tile sums in registers, in one loop, the
 // pairs in which it is j and then those in which it is i (StepPlan::own, list order in each
 // part): the additions of adding each pair to both grains in list order, without a store and
@@ -239,17 +238,13 @@ void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t 
   double* __restrict bfx = buffers.data();
   double* __restrict bfy = bfx + np;
   double* __restrict bft = bfy + np;
-  for (std::size_t p0 = pb; p0 < pe; p0 += kChunk) {
-    const std::size_t p1 = std::min(pe, p0 + kChunk), q0 = p0 - pb;
-    PairList& pl = s.pairs;
-    if constexpr (std::is_same_v<Law, LinearLaw>) {
-      (store_forces ? pair_chunk : pair_chunk_no_outputs)(
-          I, J, g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), s.r_omega.data(), pl.rsum.data(), pl.crit.data(),
-          pl.spring.data(), pl.fn.data(), pl.ft.data(), pl.overlap.data(), pair_law, p0, p1, bfx + q0, bfy + q0,
-          bft + q0);
-    } else {
-      pair_chunk_hertz(s, law, p0, p1, bfx + q0, bfy + q0, bft + q0);
-    }
+  PairList& pl = s.pairs;
+  if constexpr (std::is_same_v<Law, LinearLaw>) {
+    (store_forces ? pair_chunk : pair_chunk_no_outputs)(
+        I, J, g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), s.r_omega.data(), pl.rsum.data(), pl.crit.data(),
+        pl.spring.data(), pl.fn.data(), pl.ft.data(), pl.overlap.data(), pair_law, pb, pe, bfx, bfy, bft);
+  } else {
+    pair_chunk_hertz(s, law, pb, pe, bfx, bfy, bft);
   }
   // Pairs shared with a later tile: their forces wait for phase B.
   double* __restrict cross_force = s.cross_force.data();
