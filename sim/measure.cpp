@@ -89,11 +89,14 @@ namespace {
 // so f(u) = sqrt(2u) sum_{k>=1} c_k u^k with c_k = a_k / 2^k - s_k + s_{k-1}:
 // c_1 = 1/12 + 5/4 = 4/3, c_2 = 3/160 - 7/32 = -1/5, c_3 = -1/56, c_4 = -1/288 (the k = 0
 // terms cancel). |c_{k+1} / c_k| < 1/2 (the radius of convergence is u = 2), so for
-// u <= 0.05 the terms fall by 40x each and 16 of them leave a truncation below 1e-25 of the
-// sum: the series is exact to rounding there, and a sqrt and 16 multiply-adds.
+// u <= 0.3 the terms fall by at least 6.7x each and 24 of them leave a truncation below 2e-20
+// of the sum: the series is exact to rounding there, and a sqrt and 24 multiply-adds. The
+// paper's soft contacts reach u = 0.1-0.3 at the loading peak (a fifth of the contacts beyond
+// u = 0.05, the limit of 16 terms before: then each took the acos of the closed form, in a
+// scalar loop, and the void fraction was most of a sample's time).
 // For u <= 0.02 the terms fall by 100x each: 8 suffice (|c_9| u^8 / c_1 < 1e-18).
-constexpr double kSeriesLimit = 0.05, kShortSeriesLimit = 0.02;
-constexpr int kSeriesTerms = 16;
+constexpr double kSeriesLimit = 0.3, kShortSeriesLimit = 0.02;
+constexpr int kSeriesTerms = 24;
 
 struct SegmentSeries {
   double c[kSeriesTerms + 1] = {};  // c[k], k = 1..kSeriesTerms
@@ -171,7 +174,7 @@ double lens_area_of_overlap(double r1, double r2, double xi) {
 namespace {
 
 // The lenses of contacts [0, m) for void_fraction, in one branch-free loop that vectorises:
-// where both segments are thin (u <= kSeriesLimit: nearly every contact of a dense packing)
+// where both segments are thin (u <= kSeriesLimit: every contact of the paper's packings)
 // the series of segment_area_of_height (8 terms up to kShortSeriesLimit, 16 above) with its
 // operations in its order (the same bits); apart pairs 0; flag[p] = 1 where the lens needs
 // lens_area_of_overlap instead.
@@ -190,6 +193,7 @@ GS_KERNEL void thin_lenses(const std::int32_t* __restrict I, const std::int32_t*
       const double q2 = u * u, q4 = q2 * q2;
       const double short_sum = ((c1 + c2 * u) + q2 * (c3 + c4 * u)) + q4 * ((c5 + c6 * u) + q2 * (c7 + c8 * u));
       double long_sum = ck[kSeriesTerms];
+#pragma GCC unroll 32
       for (int k = kSeriesTerms - 1; k >= 1; --k) long_sum = long_sum * u + ck[k];
       const double sum = u <= kShortSeriesLimit ? short_sum : long_sum;
       return r * r * std::sqrt(2.0 * u) * u * sum;

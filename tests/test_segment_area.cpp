@@ -1,6 +1,6 @@
 // The areas behind the void fraction the samples record (sim/measure.cpp): the circular
 // segment of a disk and the lens of two overlapping disks. Thin segments use a series (exact
-// to rounding for u = delta / r <= 0.05) instead of the closed form, which cancels there.
+// to rounding for u = delta / r <= 0.3) instead of the closed form, which cancels there.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -36,7 +36,7 @@ long double reference(long double r, long double delta) {
 
 TEST(SegmentArea, ThinAndThickSegmentsMatchAnExtendedPrecisionReference) {
   const double r = 0.02;  // [m]: Rav of the paper
-  for (double u : {1e-5, 1e-4, 3e-4, 1e-3, 3e-3, 0.0199, 0.02, 0.0201, 1e-2, 0.03, 0.0499, 0.05, 0.0501, 0.1, 0.5, 1.0, 1.5, 1.99}) {
+  for (double u : {1e-5, 1e-4, 3e-4, 1e-3, 3e-3, 0.0199, 0.02, 0.0201, 1e-2, 0.03, 0.0499, 0.05, 0.0501, 0.1, 0.2, 0.2999, 0.3, 0.3001, 0.5, 1.0, 1.5, 1.99}) {
     const double a = segment_area_of_height(r, u * r);
     const long double ref = reference(r, static_cast<long double>(u) * r);
     EXPECT_NEAR(a / static_cast<double>(ref), 1.0, 1e-14) << "u = " << u;
