@@ -234,7 +234,7 @@ void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t 
   const std::size_t np = pe - pb;
   // The tile's buffers: about 2.5 pairs per grain, 60 KiB for a tile of 1024 grains (in L2).
   thread_local std::vector<double> buffers;
-  if (buffers.size() < 3 * np + 8) buffers.resize(3 * np + 8);
+  if (buffers.size() < 3 * np) buffers.resize(3 * np);
   double* __restrict bfx = buffers.data();
   double* __restrict bfy = bfx + np;
   double* __restrict bft = bfy + np;
@@ -249,7 +249,8 @@ void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t 
   // Pairs shared with a later tile: their forces wait for phase B.
   double* __restrict cross_force = s.cross_force.data();
   const std::int32_t* __restrict cross_q = plan.cross_q.data();
-  for (auto slot = static_cast<std::size_t>(plan.cross_slot_start[t]); slot < static_cast<std::size_t>(plan.cross_slot_start[t + 1]); ++slot) {
+  const auto slot_end = static_cast<std::size_t>(plan.cross_slot_start[t + 1]);
+  for (auto slot = static_cast<std::size_t>(plan.cross_slot_start[t]); slot < slot_end; ++slot) {
     const auto q = static_cast<std::size_t>(cross_q[slot]);
     cross_force[3 * slot] = bfx[q];
     cross_force[3 * slot + 1] = bfy[q];

@@ -225,10 +225,12 @@ StepPlan make_step_plan(System& s, std::size_t tile) {
   {
     std::vector<std::pair<std::int32_t, std::int32_t>> entries;
     for (std::size_t t = 0; t < tiles; ++t) {
-      const auto b = static_cast<std::size_t>(plan.cross_start[t]), e = static_cast<std::size_t>(plan.cross_start[t + 1]);
+      const auto b = static_cast<std::size_t>(plan.cross_start[t]);
+      const auto e = static_cast<std::size_t>(plan.cross_start[t + 1]);
       entries.clear();
       for (std::size_t q = b; q < e; ++q) entries.emplace_back(plan.cross[q], plan.cross_slot[q]);
-      std::stable_sort(entries.begin(), entries.end(), [](const auto& x, const auto& y) { return (x.first >> 1) < (y.first >> 1); });
+      const auto by_grain = [](const auto& x, const auto& y) { return (x.first >> 1) < (y.first >> 1); };
+      std::stable_sort(entries.begin(), entries.end(), by_grain);
       for (std::size_t q = b; q < e; ++q) std::tie(plan.cross[q], plan.cross_slot[q]) = entries[q - b];
     }
   }
