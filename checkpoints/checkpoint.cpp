@@ -6,6 +6,7 @@
 // under our control (no timestamps, fixed library-version bounds): equal content gives
 // byte-identical files.
 #include "checkpoints/checkpoint.hpp"
+#include "checkpoints/durable.hpp"
 
 #include "checkpoints/fault.hpp"
 #include "checkpoints/seal.hpp"
@@ -439,24 +440,12 @@ void write_hdf5(const Checkpoint& c, const fs::path& file, const Site& site) {
   throw CheckpointError(site.file, "", what + ": " + std::strerror(errno));
 }
 
-void fsync_path(const fs::path& p, int flags, const Site& site) {
-  const int fd = ::open(p.c_str(), flags | O_CLOEXEC);
-  if (fd < 0) fail_errno(site, "cannot open " + p.string() + " to sync it");
-  const int status = ::fsync(fd);
-  const int saved = errno;
-  ::close(fd);
-  errno = saved;
-  if (status != 0) fail_errno(site, "cannot sync " + p.string());
-}
-
-// Removes a half-written PATH.tmp; anything else of that name (a directory) is not ours.
-void remove_temporary(const fs::path& tmp) {
-  std::error_code ignored;
-  if (fs::is_regular_file(fs::symlink_status(tmp, ignored))) fs::remove(tmp, ignored);
-}
-
-fs::path directory_of(const fs::path& p) {
-  return p.has_parent_path() ? p.parent_path() : fs::path(".");
+void fsync_path(const fs::path& p, bool directory, const Site& site) {
+  switch (sync_path(p, directory)) {
+    case SyncStep::Open: fail_errno(site, "cannot open " + p.string() + " to sync it");
+    case SyncStep::Sync: fail_errno(site, "cannot sync " + p.string());
+    case SyncStep::Done: return;
+  }
 }
 
 // -----------------------------------------------------------------------------------------
@@ -685,7 +674,7 @@ void write_atomic(Checkpoint c, const fs::path& path) {
   try {
     write_hdf5(c, tmp, site);
     write_seal(tmp, site.file);
-    fsync_path(tmp, O_RDONLY, site);
+    fsync_path(tmp, false, site);
     if (fault_point("checkpoint.tmp_written")) die();
     if (::rename(tmp.c_str(), path.c_str()) != 0)
       fail_errno(site, "cannot rename " + tmp.string() + " over it");
@@ -694,13 +683,13 @@ void write_atomic(Checkpoint c, const fs::path& path) {
     throw;
   }
   // The rename is durable only once the directory entry is on disk.
-  fsync_path(directory_of(path), O_RDONLY | O_DIRECTORY, site);
+  fsync_path(directory_of(path), true, site);
 }
 
 void seal(const fs::path& path) {
   const Site site{path.string()};
   write_seal(path, site.file);
-  fsync_path(path, O_RDONLY, site);
+  fsync_path(path, false, site);
 }
 
 Checkpoint read(const fs::path& path) {

@@ -3,6 +3,7 @@
 // are rare and each one must survive a crash that follows it.
 #include "checkpoints/journal.hpp"
 
+#include "checkpoints/durable.hpp"
 #include "checkpoints/fault.hpp"
 
 #include <fcntl.h>
@@ -144,12 +145,11 @@ void write_fully(int fd, const std::string& bytes, const fs::path& file) {
 }
 
 void fsync_directory(const fs::path& file) {
-  const fs::path dir = file.has_parent_path() ? file.parent_path() : fs::path(".");
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) fail_errno(file, "cannot open its directory to sync it");
-  const int status = ::fsync(fd);
-  ::close(fd);
-  if (status != 0) fail_errno(file, "cannot sync its directory");
+  switch (sync_path(directory_of(file), true)) {
+    case SyncStep::Open: fail_errno(file, "cannot open its directory to sync it");
+    case SyncStep::Sync: fail_errno(file, "cannot sync its directory");
+    case SyncStep::Done: return;
+  }
 }
 
 // Appends `bytes` and makes them durable. A failed write is cut back off, so a full disk

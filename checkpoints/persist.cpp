@@ -8,6 +8,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "checkpoints/durable.hpp"
 #include "checkpoints/xdmf.hpp"
 
 namespace gs::ckpt {
@@ -44,14 +45,11 @@ void write_and_sync(const fs::path& tmp, const std::string& text, const fs::path
 }
 
 void sync_directory(const fs::path& file) {
-  const fs::path dir = file.has_parent_path() ? file.parent_path() : fs::path(".");
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) fail(file, "cannot open its directory");
-  const int status = ::fsync(fd);
-  const int saved = errno;
-  ::close(fd);
-  errno = saved;
-  if (status != 0) fail(file, "cannot sync its directory");
+  switch (sync_path(directory_of(file), true)) {
+    case SyncStep::Open: fail(file, "cannot open its directory");
+    case SyncStep::Sync: fail(file, "cannot sync its directory");
+    case SyncStep::Done: return;
+  }
 }
 
 }  // namespace
@@ -63,9 +61,7 @@ void write_text_durably(const fs::path& file, const std::string& text) {
     write_and_sync(tmp, text, file);
     if (::rename(tmp.c_str(), file.c_str()) != 0) fail(file, "cannot rename " + tmp.string());
   } catch (...) {
-    // Only a half-written file of ours; a directory of that name is not ours to remove.
-    std::error_code ignored;
-    if (fs::is_regular_file(fs::symlink_status(tmp, ignored))) fs::remove(tmp, ignored);
+    remove_temporary(tmp);
     throw;
   }
   sync_directory(file);
