@@ -42,8 +42,8 @@ inline System dense_packing(const std::string& checkpoint, std::int64_t copies) 
   return restore(c, cfg, checkpoint).system;
 }
 
-template <class T>
-std::size_t bytes(const std::vector<T>& v) {
+template <class T, class A>
+std::size_t bytes(const std::vector<T, A>& v) {
   return v.capacity() * sizeof(T);
 }
 

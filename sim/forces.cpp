@@ -233,7 +233,7 @@ void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t 
   const auto pe = static_cast<std::size_t>(plan.pair_start[t + 1]);
   const std::size_t np = pe - pb;
   // The tile's buffers: about 2.5 pairs per grain, 60 KiB for a tile of 1024 grains (in L2).
-  thread_local std::vector<double> buffers;
+  thread_local Column<double> buffers;
   if (buffers.size() < 3 * np) buffers.resize(3 * np);
   double* __restrict bfx = buffers.data();
   double* __restrict bfy = bfx + np;
@@ -484,7 +484,7 @@ void forces_held(System& s, SpringRates* rates) {
 // Each field of a wall record beside the per-grain array it mirrors.
 struct WallField {
   double WallRecord::*field;
-  std::vector<double>* by_grain;
+  Column<double>* by_grain;
 };
 std::array<WallField, 8> wall_fields(System& s) {
   Grains& g = s.grains;
@@ -501,8 +501,8 @@ std::array<WallField, 8> wall_fields(System& s) {
 
 // The per-grain wall state of the candidates into their records (WallRecords).
 void pack_wall_records(System& s) {
-  const std::vector<std::int32_t>& cand = s.plan.wall_grains;
-  std::vector<WallRecord>& rec = s.wall_records.rec;
+  const Column<std::int32_t>& cand = s.plan.wall_grains;
+  Column<WallRecord>& rec = s.wall_records.rec;
   rec.resize(cand.size());
   for (const WallField& f : wall_fields(s))
     for (std::size_t q = 0; q < cand.size(); ++q) rec[q].*f.field = (*f.by_grain)[static_cast<std::size_t>(cand[q])];
@@ -534,8 +534,8 @@ bool verlet_forces_with(System& s, const Law& law, Finish finish) {
 
 void settle_wall_records(System& s) {
   if (!s.wall_records.live) return;
-  const std::vector<std::int32_t>& cand = s.plan.wall_grains;
-  const std::vector<WallRecord>& rec = s.wall_records.rec;
+  const Column<std::int32_t>& cand = s.plan.wall_grains;
+  const Column<WallRecord>& rec = s.wall_records.rec;
   for (const WallField& f : wall_fields(s))
     for (std::size_t q = 0; q < cand.size(); ++q) (*f.by_grain)[static_cast<std::size_t>(cand[q])] = rec[q].*f.field;
   s.wall_records.live = false;

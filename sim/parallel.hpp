@@ -5,6 +5,7 @@
 // microseconds of synchronisation even with one thread, more than a small system's step.
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 #if defined(_OPENMP)
 #include <omp.h>
@@ -52,7 +53,7 @@ inline void parallel_tiles(std::size_t tiles, std::size_t grains, F&& body) {
 // (the tile's data still in cache), except that b waits for a barrier where first_a[t]
 // lies in an earlier thread's block. Serial: a(0), b(0), a(1), b(1), ...
 template <class A, class B>
-inline void parallel_tile_pipeline(std::size_t tiles, std::size_t grains, const std::vector<std::int32_t>& first_a,
+inline void parallel_tile_pipeline(std::size_t tiles, std::size_t grains, std::span<const std::int32_t> first_a,
                                    A&& a, B&& b) {
 #if defined(_OPENMP)
   if (grains >= parallel_min_iterations() && tiles > 1 && omp_get_max_threads() > 1) {

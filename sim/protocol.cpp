@@ -414,7 +414,7 @@ void Protocol::capture_peak(const System& s) {
                     {"mean_radius", cfg_.packing.mean_radius}, {"width", s.walls.width},
                     {"y_bottom", s.walls.y_bottom}, {"y_top", s.walls.y_top}};
   ckpt::Group grains;
-  grains.columns = {{"id", g.id}, {"x", g.x}, {"y", g.y}, {"radius", g.radius}};
+  grains.columns = {{"id", to_vector(g.id)}, {"x", to_vector(g.x)}, {"y", to_vector(g.y)}, {"radius", to_vector(g.radius)}};
   std::vector<std::int64_t> ci, cj;
   std::vector<double> fn, ft, ov, bx, by, nx, ny;
   for (std::size_t q = 0; q < pl.size(); ++q) {

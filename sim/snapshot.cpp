@@ -33,16 +33,27 @@ const std::vector<double>& checked_column(const ckpt::Group& g, const std::strin
   return v;
 }
 
-// The same column moved out of a checkpoint the caller gave up (take: restore(&&)), or copied
-// from one it keeps.
-std::vector<double> sized_column(const ckpt::Group& g, bool take, const std::string& where, const char* name,
+// The same column copied into the engine's storage (sim/column.hpp); from a checkpoint the
+// caller gave up (take: restore(&&)), the checkpoint's copy is freed at once, so a large
+// restore holds the state once plus one column, not twice.
+Column<double> sized_column(const ckpt::Group& g, bool take, const std::string& where, const char* name,
+                            std::size_t rows, const std::string& key, const std::string& file) {
+  const auto& v = checked_column(g, where, name, rows, key, file);
+  Column<double> out = to_column(v);
+  if (take) std::vector<double>().swap(const_cast<std::vector<double>&>(v));
+  return out;
+}
+
+// The same column moved out of a checkpoint the caller gave up, or copied from one it keeps
+// (for the contact history, whose std::vector columns the checkpoint's match).
+std::vector<double> moved_column(const ckpt::Group& g, bool take, const std::string& where, const char* name,
                                  std::size_t rows, const std::string& key, const std::string& file) {
   const auto& v = checked_column(g, where, name, rows, key, file);
   return take ? std::move(const_cast<std::vector<double>&>(v)) : v;
 }
 
-std::vector<double> sized_doubles(const ckpt::Group& g, const std::string& where, const char* name,
-                                  std::size_t rows, const std::string& key, const std::string& file) {
+Column<double> sized_doubles(const ckpt::Group& g, const std::string& where, const char* name,
+                             std::size_t rows, const std::string& key, const std::string& file) {
   return sized_column(g, false, where, name, rows, key, file);
 }
 
@@ -80,13 +91,15 @@ ckpt::Checkpoint make_checkpoint(const System& s, const ProtocolState& p, const 
             {"step", s.step}, {"time", s.time}, {"config", info.config_toml}};
   const Grains& g = s.grains;
   ckpt::Group grains;
-  grains.columns = {{"id", g.id}, {"x", g.x}, {"y", g.y}, {"vx", g.vx}, {"vy", g.vy}, {"omega", g.omega},
-                    {"radius", g.radius}, {"mass", g.mass}, {"inertia", g.inertia}, {"fx", g.fx},
-                    {"fy", g.fy}, {"torque", g.torque}, {"wall_spring_bottom", g.wall_spring_bottom},
-                    {"wall_spring_top", g.wall_spring_top},
-                    {"wall_normal_force_bottom", s.wall.fn_bottom}, {"wall_tangential_force_bottom", s.wall.ft_bottom},
-                    {"wall_overlap_bottom", s.wall.overlap_bottom}, {"wall_normal_force_top", s.wall.fn_top},
-                    {"wall_tangential_force_top", s.wall.ft_top}, {"wall_overlap_top", s.wall.overlap_top}};
+  const auto v = [](const auto& c) { return to_vector(c); };
+  grains.columns = {{"id", v(g.id)}, {"x", v(g.x)}, {"y", v(g.y)}, {"vx", v(g.vx)}, {"vy", v(g.vy)},
+                    {"omega", v(g.omega)}, {"radius", v(g.radius)}, {"mass", v(g.mass)},
+                    {"inertia", v(g.inertia)}, {"fx", v(g.fx)}, {"fy", v(g.fy)}, {"torque", v(g.torque)},
+                    {"wall_spring_bottom", v(g.wall_spring_bottom)}, {"wall_spring_top", v(g.wall_spring_top)},
+                    {"wall_normal_force_bottom", v(s.wall.fn_bottom)},
+                    {"wall_tangential_force_bottom", v(s.wall.ft_bottom)},
+                    {"wall_overlap_bottom", v(s.wall.overlap_bottom)}, {"wall_normal_force_top", v(s.wall.fn_top)},
+                    {"wall_tangential_force_top", v(s.wall.ft_top)}, {"wall_overlap_top", v(s.wall.overlap_top)}};
   const ContactHistory h = contact_history(s);
   ckpt::Group contacts;
   contacts.columns = {{"i", widen(h.i)}, {"j", widen(h.j)}, {"spring", h.spring}, {"normal_force", h.fn},
@@ -128,7 +141,8 @@ Restored restore_from(const ckpt::Checkpoint& c, bool take, const Config& cfg, c
   const ckpt::Group& gg = c.group("state/grains");
   const std::string gw = "/state/grains";
   Grains g;
-  g.id = gg.integers("id", gw);
+  g.id = to_column(gg.integers("id", gw));
+  if (take) std::vector<std::int64_t>().swap(const_cast<std::vector<std::int64_t>&>(gg.integers("id", gw)));
   const std::size_t n = g.id.size();
   const auto column = [&](const char* name) { return sized_column(gg, take, gw, name, n, gw + "/id", file); };
   g.x = column("x");
@@ -215,7 +229,7 @@ Restored restore_from(const ckpt::Checkpoint& c, bool take, const Config& cfg, c
   const auto& ci = cg.integers("i", cw);
   const auto& cj = cg.integers("j", cw);
   const auto contact_column = [&](const char* name) {
-    return sized_column(cg, take, cw, name, ci.size(), cw + "/i", file);
+    return moved_column(cg, take, cw, name, ci.size(), cw + "/i", file);
   };
   ContactHistory h;
   h.spring = contact_column("spring");
@@ -266,7 +280,7 @@ Packing packing_from_checkpoint(const ckpt::Checkpoint& c, const std::string& fi
   const ckpt::Group& wg = c.group("state/walls");
   const std::string gw = "/state/grains";
   Packing p;
-  p.grains.id = gg.integers("id", gw);
+  p.grains.id = to_column(gg.integers("id", gw));
   const std::size_t n = p.grains.id.size();
   p.grains.resize(n);
   for (auto [name, dst] : {std::pair{"x", &p.grains.x}, {"y", &p.grains.y}, {"radius", &p.grains.radius}}) {

@@ -5,21 +5,23 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim/column.hpp"
+
 namespace gs {
 
 // Grains: N disks. Row i is grain i; `id` is the stable label that survives reordering.
 struct Grains {
-  std::vector<std::int64_t> id;
-  std::vector<double> x, y;        // centre [m]; x wrapped into [0, W)
-  std::vector<double> vx, vy;      // velocity [m/s]
-  std::vector<double> omega;       // angular velocity [rad/s], counter-clockwise positive
-  std::vector<double> radius;      // [m]
-  std::vector<double> mass;        // rho * pi * r^2 [kg/m]
-  std::vector<double> inertia;     // disk: m r^2 / 2 [kg m]
-  std::vector<double> fx, fy;      // total force at the current positions [N/m]
-  std::vector<double> torque;      // total torque [N]
+  Column<std::int64_t> id;
+  Column<double> x, y;        // centre [m]; x wrapped into [0, W)
+  Column<double> vx, vy;      // velocity [m/s]
+  Column<double> omega;       // angular velocity [rad/s], counter-clockwise positive
+  Column<double> radius;      // [m]
+  Column<double> mass;        // rho * pi * r^2 [kg/m]
+  Column<double> inertia;     // disk: m r^2 / 2 [kg m]
+  Column<double> fx, fy;      // total force at the current positions [N/m]
+  Column<double> torque;      // total torque [N]
   // Contact history with the walls: the tangential spring [m] (0 when not touching).
-  std::vector<double> wall_spring_bottom, wall_spring_top;
+  Column<double> wall_spring_bottom, wall_spring_top;
 
   std::size_t size() const { return x.size(); }
   void resize(std::size_t n);

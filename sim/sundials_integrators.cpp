@@ -141,8 +141,8 @@ void OdeStepper::reset(System& s, double v_bottom, double v_top) {
   const Grains& g = s.grains;
   layout_ = {g.size(), s.pairs.size()};
   const Layout& L = layout_;
-  x0_ = g.x;
-  y0_ = g.y;
+  x0_.assign(g.x.begin(), g.x.end());
+  y0_.assign(g.y.begin(), g.y.end());
   t0_ = s.time;
   t_solver_ = s.time;
   wall_bottom0_ = s.walls.y_bottom;

@@ -17,13 +17,13 @@ namespace gs {
 // spring = 0 and zero forces, so forces do not depend on which extra pairs the list holds
 // (Verlet's kernels write spring = 0 for a pair apart at every evaluation).
 struct PairList {
-  std::vector<std::int32_t> i, j;
-  std::vector<double> spring;             // tangential spring [m] (history)
-  std::vector<double> crit;               // 2 zeta sqrt(k_n m_eff) of the pair [kg/(m s)]
-  std::vector<double> rsum;               // r_i + r_j [m]
+  Column<std::int32_t> i, j;
+  Column<double> spring;             // tangential spring [m] (history)
+  Column<double> crit;               // 2 zeta sqrt(k_n m_eff) of the pair [kg/(m s)]
+  Column<double> rsum;               // r_i + r_j [m]
   // Written by compute_forces:
-  std::vector<double> fn, ft;             // normal / tangential force on i [N/m]
-  std::vector<double> overlap;            // xi [m] (<= 0: apart)
+  Column<double> fn, ft;             // normal / tangential force on i [N/m]
+  Column<double> overlap;            // xi [m] (<= 0: apart)
   // fn, ft and overlap are those of an earlier step: the last evaluation was the linear law's
   // inside a batch (Finish::KickDrift), which writes only the springs. Nothing reads them
   // before the batch's last step rewrites them; a rebuild inside the batch carries them over.
@@ -60,8 +60,8 @@ inline double pair_fy(double fn, double ft, const PairNormal& n) { return fn * n
 // Grain-wall contacts: at most one wall per grain; per-grain results of compute_forces.
 // Grains farther than the skin from both walls at the last rebuild hold zeros (no contact).
 struct WallContacts {
-  std::vector<double> fn_bottom, ft_bottom, overlap_bottom;
-  std::vector<double> fn_top, ft_top, overlap_top;
+  Column<double> fn_bottom, ft_bottom, overlap_bottom;
+  Column<double> fn_top, ft_top, overlap_top;
 };
 
 // The wall contacts of the wall candidates (StepPlan::wall_grains), packed in the candidates'
@@ -76,7 +76,7 @@ struct alignas(64) WallRecord {
   double spring_bottom, spring_top, overlap_bottom, overlap_top, fn_bottom, ft_bottom, fn_top, ft_top;
 };
 struct WallRecords {
-  std::vector<WallRecord> rec;  // by wall candidate
+  Column<WallRecord> rec;  // by wall candidate
   bool live = false;            // rec holds the state (the per-grain arrays are behind)
 };
 
@@ -88,27 +88,27 @@ struct WallRecords {
 // tiles and any thread count adds the same numbers in the same order (docs/DETERMINISM.md).
 struct StepPlan {
   std::size_t tile = 1;                      // grains per tile
-  std::vector<std::int32_t> pair_start;      // tile t's pairs (i in t): [pair_start[t], pair_start[t+1])
+  Column<std::int32_t> pair_start;      // tile t's pairs (i in t): [pair_start[t], pair_start[t+1])
   // Pairs whose grains lie in different tiles, listed under both tiles: entry 2k (the tile's
   // grain k is i of the pair) or 2k + 1 (it is j; so k < 2^30), by grain and, for each grain,
   // in list order; beside each entry the pair's slot in System::cross_force. Slots follow the
   // list order, so tile t's phase A writes slots [cross_slot_start[t], cross_slot_start[t + 1])
   // in turn.
-  std::vector<std::int32_t> cross_start, cross, cross_slot, cross_slot_start;
+  Column<std::int32_t> cross_start, cross, cross_slot, cross_slot_start;
   // The pairs inside a tile of each grain k: own[own_start[k] .. own_start[k + 1]) holds
   // first those in which k is j (entry 2q + 1, q the pair's offset in the tile's range
   // [pair_start[t], pair_start[t + 1])), then those in which it is i (entry 2q), each part in
   // list order: the order in which adding each pair to both grains in list order adds them.
   // Phase A sums each grain's forces in registers from these.
-  std::vector<std::int32_t> own_start, own;
+  Column<std::int32_t> own_start, own;
   // Beside each shared-pair slot, the pair's offset in the range of its i's tile.
-  std::vector<std::int32_t> cross_q;
+  Column<std::int32_t> cross_q;
   // The first tile whose phase A computes a pair of tile t (its i's tile; t itself if none
   // comes from an earlier tile): phase B of t may run once phase A of [first_a[t], t] has.
-  std::vector<std::int32_t> first_a;
+  Column<std::int32_t> first_a;
   // Grains within one skin of a wall (the only ones that can touch it before the next
   // rebuild), ascending; tile t's are [wall_start[t], wall_start[t+1]).
-  std::vector<std::int32_t> wall_grains, wall_start;
+  Column<std::int32_t> wall_grains, wall_start;
   std::size_t tiles() const { return pair_start.empty() ? 0 : pair_start.size() - 1; }
 };
 
@@ -124,16 +124,16 @@ struct System {
   std::int64_t step = 0;
   double time = 0;               // [s]
   // Neighbour bookkeeping: positions of grains and walls at the last rebuild (skin criterion).
-  std::vector<double> x_ref, y_ref;
+  Column<double> x_ref, y_ref;
   double y_bottom_ref = 0, y_top_ref = 0;
   // r omega of every grain [m/s], for the pair kernel (written by kick_and_drift and by
   // compute_forces: one array gathered per pair instead of two).
-  std::vector<double> r_omega;
+  Column<double> r_omega;
   // The force on i (fx, fy) and the tangential force ft of each pair shared by two tiles (slot
   // k at 3k, 3k + 1, 3k + 2): phase A computes them, phase B adds them to both grains
   // (StepPlan::cross_slot). Phase B reads ft here, not in PairList::ft, which a step inside a
   // batch does not write (Finish::KickDrift).
-  std::vector<double> cross_force;
+  Column<double> cross_force;
   std::int64_t rebuilds = 0;
 };
 

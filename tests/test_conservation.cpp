@@ -111,7 +111,7 @@ TEST(Conservation, ControlWithoutVerletsSecondKickDrifts) {
   Gas gas = make_gas(777);
   System& s = gas.s;
   const double e0 = total_energy(s);
-  std::vector<double> fx, fy, tq;
+  Column<double> fx, fy, tq;
   for (int k = 0; k < 20000; ++k) {
     fx = s.grains.fx, fy = s.grains.fy, tq = s.grains.torque;  // forces at t
     if (kick_and_drift(s)) build_neighbors(s);

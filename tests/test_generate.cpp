@@ -126,7 +126,7 @@ TEST(CheckpointPacking, ARunStartsFromAnotherRunsCheckpoint) {
   const ckpt::Checkpoint c = ckpt::read(cp);
   const Packing p = packing_from_checkpoint(c, cp.string());
   const auto& x = c.group("state/grains").doubles("x", "/state/grains");
-  EXPECT_EQ(p.grains.x, x);
+  EXPECT_EQ(to_vector(p.grains.x), x);
   EXPECT_DOUBLE_EQ(p.walls.y_top, c.group("state/walls").real("y_top", "/state/walls"));
 
   Config second = test::small_run_config();

@@ -295,7 +295,7 @@ TEST(HertzMindlin, PrestressedTriangularLatticeHasTheTangentModuli) {
     for (int c = 0; c < kCols; ++c) disks.push_back({(c + 0.25 + 0.5 * (k % 2)) * d, 2 * d + k * h, r});
   const double top = 2 * d + (kRows - 1) * h + 2 * d;
   System s = test::build(hertz_model(1e-7), disks, test::make_walls(kCols * d, 0.0, top), 0.3);
-  const std::vector<double> y0 = s.grains.y;
+  const Column<double> y0 = s.grains.y;
   const double yc = 0.5 * top;
   auto strain_to = [&](double e_from, double e_to, int steps) {
     for (int q = 1; q <= steps; ++q) {

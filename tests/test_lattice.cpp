@@ -55,7 +55,7 @@ const double kSqrt3 = std::sqrt(3.0);
 
 struct Lattice {
   System s;
-  std::vector<double> y0;  // reference heights [m]
+  Column<double> y0;  // reference heights [m]
   double yc = 0;           // centre of the affine map [m]
   double eps = 0;          // strain imposed so far
 };
