@@ -21,6 +21,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
+#include <numeric>
 #include <stdexcept>
 #include <type_traits>
 
@@ -284,9 +286,9 @@ constexpr std::int32_t kWallPrefetch = 8;
 // Phase B of tile t: shared pairs, walls, background drag, then what `finish` asks for (the
 // second half kick, or that and the next step's first half kick and drift). Reads only the
 // tile's own grains and the pair slots of phase A, so moving the tile's grains here is safe.
-// Returns the skin criterion of the moved grains (KickDrift), else false.
+// Returns the drift pass's DriftFlag bits (KickDrift), else 0.
 template <class Law>
-bool tile_finish(System& s, const Law& law, std::size_t t, Finish finish) {
+unsigned tile_finish(System& s, const Law& law, std::size_t t, Finish finish) {
   Grains& g = s.grains;
   const StepPlan& plan = s.plan;
   const Model& md = s.model;
@@ -347,7 +349,7 @@ bool tile_finish(System& s, const Law& law, std::size_t t, Finish finish) {
   if (finish == Finish::HalfKick)
     half_kick(g.vx.data(), g.vy.data(), g.omega.data(), g.fx.data(), g.fy.data(), g.torque.data(), g.mass.data(),
               g.inertia.data(), k0, k1, 0.5 * md.dt);
-  if (finish != Finish::KickDrift) return false;
+  if (finish != Finish::KickDrift) return 0;
   return kick_kick_drift(drift_arrays(s), k0, k1);
 }
 
@@ -522,12 +524,15 @@ bool verlet_forces_with(System& s, const Law& law, Finish finish) {
   // ones: a pair belongs to its i's tile, j > i), and phase A of a tile reads only grains of
   // that tile and later ones (the j of its pairs), which no earlier tile's phase B moves. So
   // each tile's phase B can follow its phase A at once, while the tile's grains are in cache.
-  std::vector<char> moved(tiles, 0);
+  std::vector<unsigned> flags(tiles, 0);
   parallel_tile_pipeline(
       tiles, n, s.plan.first_a, [&](std::size_t t) { tile_pairs(s, law, pair_law, t, store_forces); },
-      [&](std::size_t t) { moved[t] = tile_finish(s, law, t, finish); });
-  if (finish != Finish::KickDrift) settle_wall_records(s);
-  return std::find(moved.begin(), moved.end(), 1) != moved.end();
+      [&](std::size_t t) { flags[t] = tile_finish(s, law, t, finish); });
+  if (finish != Finish::KickDrift) {
+    settle_wall_records(s);
+    return false;
+  }
+  return skin_after_drift(s, std::accumulate(flags.begin(), flags.end(), 0u, std::bit_or<>()));
 }
 
 }  // namespace

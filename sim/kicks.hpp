@@ -10,34 +10,46 @@ namespace gs {
 
 // The arrays and scalars of a drift pass: positions, velocities and spins (updated), the
 // forces at the current positions, masses and moments of inertia, radii and r omega (written
-// for the pair kernel), the skin references, and dt, the periodic width W and (skin/2)^2.
+// for the pair kernel), the skin references, dt, the periodic width W, (skin/2)^2 and
+// (skin/4)^2, the square of the watch's speed, and whether this pass reads the skin references
+// (check) or only compares every grain's speed with the watch's (SkinWatch, sim/system.hpp).
 struct DriftArrays {
   double *x, *y, *vx, *vy, *omega;
   const double *fx, *fy, *torque, *mass, *inertia, *radius;
   double* r_omega;
   const double *x_ref, *y_ref;
-  double dt, width, limit;
+  double dt, width, limit, near, speed2;
+  bool check;
 };
 
-// The drift pass's view of s (its r_omega, x_ref and y_ref sized to the grains).
+// What a drift pass found, or-ed over grains (order-free): with check, whether some grain
+// moved more than skin/2 since the last rebuild (Moved) and more than skin/4 (Near); without,
+// whether some grain is faster than the watch's speed (Fast).
+enum DriftFlag : unsigned { kDriftChecked = 1, kDriftMoved = 2, kDriftNear = 4, kDriftFast = 8 };
+
+// The drift pass's view of s (its r_omega, x_ref and y_ref sized to the grains). It reads the
+// skin references only when the watch's bound, plus one step at its speed, could pass skin/2
+// (with 1 % to spare for the rounding of the positions).
 inline DriftArrays drift_arrays(System& s) {
   Grains& g = s.grains;
   const double half_skin = 0.5 * s.model.skin;
+  const SkinWatch& w = s.skin_watch;
+  const bool check = w.bound + w.speed * s.model.dt > 0.99 * half_skin;
   return {g.x.data(),      g.y.data(),       g.vx.data(),     g.vy.data(),    g.omega.data(),
           g.fx.data(),     g.fy.data(),      g.torque.data(), g.mass.data(),  g.inertia.data(),
           g.radius.data(), s.r_omega.data(), s.x_ref.data(),  s.y_ref.data(), s.model.dt,
-          s.walls.width,   half_skin * half_skin};
+          s.walls.width,   half_skin * half_skin, 0.25 * half_skin * half_skin, w.speed * w.speed,
+          check};
 }
 
-// Half kick with the forces, drift to t + dt (x wrapped into [0, W)), and the skin criterion
-// of needs_rebuild on the way (an or-reduction: order-free). Returns whether some grain moved
-// more than skin/2 since the last rebuild.
-bool kick_drift(const DriftArrays& a, std::size_t k0, std::size_t k1);
+// Half kick with the forces, drift to t + dt (x wrapped into [0, W)), and on the way the skin
+// criterion (check) or the speed test. Returns DriftFlag bits; skin_after_drift reads them.
+unsigned kick_drift(const DriftArrays& a, std::size_t k0, std::size_t k1);
 
 // Between two steps of a batch (advance_steps): the second half kick of one step with the
 // forces just computed, then the first half kick and drift of the next, in one pass. The same
 // operations in the same order as half_kick followed by kick_drift, so the same bits.
-bool kick_kick_drift(const DriftArrays& a, std::size_t k0, std::size_t k1);
+unsigned kick_kick_drift(const DriftArrays& a, std::size_t k0, std::size_t k1);
 
 // Velocity Verlet's second half kick with the forces just computed.
 void half_kick(double* vx, double* vy, double* omega, const double* fx, const double* fy, const double* torque,

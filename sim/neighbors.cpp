@@ -8,6 +8,7 @@
 #include <tuple>
 #include <utility>
 
+#include "sim/kicks.hpp"
 #include "sim/system.hpp"
 
 namespace gs {
@@ -145,6 +146,7 @@ void build_neighbors(System& s) {
   s.plan = make_step_plan(s, tile_grains());
   s.x_ref = gr.x;
   s.y_ref = gr.y;
+  s.skin_watch.bound = 0;  // its speed stays: the grains are as fast as before the rebuild
   s.y_bottom_ref = s.walls.y_bottom;
   s.y_top_ref = s.walls.y_top;
   ++s.rebuilds;
@@ -279,6 +281,48 @@ bool needs_rebuild(const System& s) {
     any = dx * dx + dy * dy > limit;
   }
   return any;
+}
+
+namespace {
+
+// The skin criterion read off the skin references, and the watch's speed made twice the
+// fastest grain's (so that the next passes rarely find a faster one). For a pass that did not
+// read the references and found a grain faster than the watch allowed for.
+unsigned exact_skin_flags(System& s) {
+  const auto& gr = s.grains;
+  const std::size_t n = gr.size();
+  if (s.x_ref.size() != n) return kDriftChecked | kDriftMoved;
+  const double half = 0.5 * s.model.skin, limit = half * half, near_limit = 0.25 * limit;
+  bool moved = false, near = false;
+  double v2 = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double dx = minimum_image(gr.x[k] - s.x_ref[k], s.walls.width);
+    const double dy = gr.y[k] - s.y_ref[k];
+    const double d2 = dx * dx + dy * dy;
+    moved = moved || d2 > limit;
+    near = near || d2 > near_limit;
+    v2 = std::max(v2, gr.vx[k] * gr.vx[k] + gr.vy[k] * gr.vy[k]);
+  }
+  s.skin_watch.speed = 2.0 * std::sqrt(v2);
+  return kDriftChecked | (moved ? kDriftMoved : 0u) | (near ? kDriftNear : 0u);
+}
+
+}  // namespace
+
+bool skin_after_drift(System& s, unsigned flags) {
+  SkinWatch& w = s.skin_watch;
+  const double half = 0.5 * s.model.skin;
+  if ((flags & kDriftChecked) == 0) {
+    // Every grain moved by at most dt * speed this step (no Fast): the bound grows by that.
+    if ((flags & kDriftFast) == 0) {
+      w.bound += w.speed * s.model.dt;
+      return false;
+    }
+    flags = exact_skin_flags(s);
+  }
+  if ((flags & kDriftMoved) != 0) return true;  // build_neighbors resets the watch
+  w.bound = (flags & kDriftNear) != 0 ? half : 0.5 * half;
+  return false;
 }
 
 bool walls_moved(const System& s) {

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <numeric>
 #include <numbers>
 #if defined(_OPENMP)
 #include <omp.h>
@@ -47,13 +49,15 @@ bool kick_and_drift(System& s) {
     s.y_ref.assign(n, 0.0);
   }
   s.r_omega.resize(n);
+  // The first pass of a batch reads the skin references: whatever ran since the last pass
+  // (another integrator, a test) may have moved grains behind the watch's back.
+  s.skin_watch.bound = 0.5 * s.model.skin;
   const std::size_t tile = std::max<std::size_t>(1, s.plan.tile), ranges = (n + tile - 1) / tile;
-  std::vector<char> moved(ranges, 0);
+  std::vector<unsigned> flags(ranges, 0);
   const DriftArrays a = drift_arrays(s);
-  parallel_tiles(ranges, n, [&](std::size_t t) {
-    moved[t] = kick_drift(a, t * tile, std::min(n, (t + 1) * tile));
-  });
-  return rebuild || std::find(moved.begin(), moved.end(), 1) != moved.end();
+  parallel_tiles(ranges, n, [&](std::size_t t) { flags[t] = kick_drift(a, t * tile, std::min(n, (t + 1) * tile)); });
+  const unsigned found = std::accumulate(flags.begin(), flags.end(), 0u, std::bit_or<>());
+  return skin_after_drift(s, found) || rebuild;
 }
 
 namespace {

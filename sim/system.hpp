@@ -112,6 +112,17 @@ struct StepPlan {
   std::size_t tiles() const { return pair_start.empty() ? 0 : pair_start.size() - 1; }
 };
 
+// The skin criterion without reading the skin references at every step (16 bytes per grain
+// and step from memory at large N). `bound` is an upper bound of every grain's displacement
+// since the last rebuild [m]: a drift pass that only checks every grain's speed against
+// `speed` [m/s] adds speed * dt to it, and the passes that do read x_ref, y_ref (once the bound
+// comes near skin/2) make it exact again. So a rebuild happens at exactly the steps at which
+// needs_rebuild() would ask for one (sim/neighbors.cpp, skin_after_drift).
+struct SkinWatch {
+  double bound = 0;  // >= max over grains of |x - x_ref| [m]
+  double speed = 0;  // the drift passes report any grain faster than this [m/s]
+};
+
 struct System {
   Model model;
   Grains grains;
@@ -126,6 +137,7 @@ struct System {
   // Neighbour bookkeeping: positions of grains and walls at the last rebuild (skin criterion).
   Column<double> x_ref, y_ref;
   double y_bottom_ref = 0, y_top_ref = 0;
+  SkinWatch skin_watch;  // reset by every rebuild
   // r omega of every grain [m/s], for the pair kernel (written by kick_and_drift and by
   // compute_forces: one array gathered per pair instead of two).
   Column<double> r_omega;
@@ -159,6 +171,9 @@ void build_neighbors(System& s);
 // The skin criterion: rebuild once some grain moved more than skin/2 since the last build.
 // advance() also rebuilds once a wall moved more than skin/2 (for its wall candidates).
 bool needs_rebuild(const System& s);
+// The step loop's form of it: after a drift pass that returned `flags` (sim/kicks.hpp), whether
+// to rebuild, with the SkinWatch brought up to date. The same answer as needs_rebuild().
+bool skin_after_drift(System& s, unsigned flags);
 bool walls_moved(const System& s);
 // The step plan of the current list for tiles of `tile` grains (build_neighbors calls it with
 // tile_grains()); also clears the wall contacts of grains that are not wall candidates.
