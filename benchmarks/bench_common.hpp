@@ -61,7 +61,7 @@ inline std::size_t bytes_held(const System& s) {
                         &s.plan.cross_slot, &s.plan.cross_slot_start, &s.plan.own_start, &s.plan.own, &s.plan.cross_q,
                         &s.plan.wall_grains, &s.plan.wall_start})
     b += bytes(*v);
-  return b + bytes(s.wall_records.rec);
+  return b + bytes(s.wall_records.rec) + bytes(s.plan.own16) + bytes(s.plan.first_a);
 }
 
 // Peak resident memory of the process so far [bytes] (Linux: ru_maxrss in KiB).

@@ -214,6 +214,34 @@ void pair_chunk_hertz(System& s, const HertzMindlinLaw& law, std::size_t p0, std
   }
 }
 
+// Each grain k of [k0, k1) sums the tile's buffered pair forces of its entries (StepPlan::own
+// or own16: 2q + 1 where k is the pair's j, 2q where it is i) in registers and writes its
+// force and torque once.
+template <class Entry>
+inline void grain_sums(const Entry* __restrict own, const std::int32_t* __restrict own_start,
+                       const double* __restrict r, const double* __restrict bfx, const double* __restrict bfy,
+                       const double* __restrict bft, double* __restrict fx, double* __restrict fy,
+                       double* __restrict tq, std::size_t k0, std::size_t k1) {
+  for (std::size_t k = k0; k < k1; ++k) {
+    double ax = 0.0, ay = 0.0, at = 0.0;
+    const double rk = r[k];
+    for (std::int32_t e = own_start[k]; e < own_start[k + 1]; ++e) {
+      const auto q = static_cast<std::size_t>(own[e] >> 1);
+      double vx = bfx[q], vy = bfy[q];
+      if (own[e] & 1) {  // k is j: the opposite force (a - b is a + (-b), bit for bit)
+        vx = -vx;
+        vy = -vy;
+      }
+      ax += vx;
+      ay += vy;
+      at -= rk * bft[q];  // torque -r ft on both grains of the pair
+    }
+    fx[k] = ax;
+    fy[k] = ay;
+    tq[k] = at;
+  }
+}
+
 // Phase A of tile t: its pairs' forces, and the sums over the pairs inside the tile.
 // The kernel fills the tile's force buffers in one call; the pairs shared with a later tile
 // copy theirs to their slots; then each grain of the tile sums in registers, in one loop, the
@@ -258,26 +286,10 @@ void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t 
     cross_force[3 * slot + 1] = bfy[q];
     cross_force[3 * slot + 2] = bft[q];
   }
-  const std::int32_t* __restrict own = plan.own.data();
-  const std::int32_t* __restrict own_start = plan.own_start.data();
-  for (std::size_t k = k0; k < k1; ++k) {
-    double ax = 0.0, ay = 0.0, at = 0.0;
-    const double rk = r[k];
-    for (std::int32_t e = own_start[k]; e < own_start[k + 1]; ++e) {
-      const auto q = static_cast<std::size_t>(own[e] >> 1);
-      double vx = bfx[q], vy = bfy[q];
-      if (own[e] & 1) {  // k is j: the opposite force (a - b is a + (-b), bit for bit)
-        vx = -vx;
-        vy = -vy;
-      }
-      ax += vx;
-      ay += vy;
-      at -= rk * bft[q];  // torque -r ft on both grains of the pair
-    }
-    fx[k] = ax;
-    fy[k] = ay;
-    tq[k] = at;
-  }
+  if (plan.own16.empty())
+    grain_sums(plan.own.data(), plan.own_start.data(), r, bfx, bfy, bft, fx, fy, tq, k0, k1);
+  else
+    grain_sums(plan.own16.data(), plan.own_start.data(), r, bfx, bfy, bft, fx, fy, tq, k0, k1);
 }
 
 // How many wall candidates ahead phase B asks for their cache lines.

@@ -192,6 +192,11 @@ StepPlan make_step_plan(System& s, std::size_t tile) {
       plan.own[static_cast<std::size_t>(at[static_cast<std::size_t>(pl.i[p])]++)] = 2 * q;
     }
   }
+  constexpr std::int32_t kCompact = 1 << 16;
+  if (compact_plan_entries() && std::all_of(plan.own.begin(), plan.own.end(), [](std::int32_t e) { return e < kCompact; })) {
+    plan.own16.assign(plan.own.begin(), plan.own.end());
+    plan.own = {};
+  }
 
   // Cross pairs (j in a later tile than i), listed for both tiles (2k: the tile's grain k is
   // the pair's i; 2k + 1: it is j), by grain and, for each grain, in pair order.
@@ -265,6 +270,11 @@ StepPlan make_step_plan(System& s, std::size_t tile) {
 std::size_t& tile_grains() {
   static std::size_t n = 1024;
   return n;
+}
+
+bool& compact_plan_entries() {
+  static bool on = true;
+  return on;
 }
 
 bool needs_rebuild(const System& s) {

@@ -101,6 +101,11 @@ struct StepPlan {
   // list order: the order in which adding each pair to both grains in list order adds them.
   // Phase A sums each grain's forces in registers from these.
   Column<std::int32_t> own_start, own;
+  // The same entries in 16 bits, which the step loop then reads instead (2 bytes per entry
+  // less to stream: about 10 per grain and step), when every entry is below 2^16, i.e. every
+  // tile has fewer than 2^15 pairs (a tile of 1024 grains has about 2500); own is then empty.
+  // The entries and their order are the same, so either form gives the same bits.
+  Column<std::uint16_t> own16;
   // Beside each shared-pair slot, the pair's offset in the range of its i's tile.
   Column<std::int32_t> cross_q;
   // The first tile whose phase A computes a pair of tile t (its i's tile; t itself if none
@@ -183,6 +188,9 @@ void settle_wall_records(System& s);
 // Grains per tile of the step plan (default 1024). Tests lower it so that small systems
 // exercise the tiled scatter; results depend on it (the order of sums), not on threads.
 std::size_t& tile_grains();
+// Whether step plans keep their per-grain entries in 16 bits where they fit (default true).
+// Tests turn it off to compare the two forms.
+bool& compact_plan_entries();
 
 // Contact forces, wall forces and background damping at the current positions and velocities.
 // Velocity Verlet's form: each tangential spring first advances by vt dt (contact_law.hpp).

@@ -56,8 +56,8 @@ const double kSqrt3 = std::sqrt(3.0);
 struct Lattice {
   System s;
   Column<double> y0;  // reference heights [m]
-  double yc = 0;           // centre of the affine map [m]
-  double eps = 0;          // strain imposed so far
+  double yc = 0;       // centre of the affine map [m]
+  double eps = 0;      // strain imposed so far
 };
 
 // R x C triangular lattice, row k at y = 2d + k h, odd rows shifted by d/2; walls 2d beyond the

@@ -124,6 +124,70 @@ TEST(Tiles, TileSizeChangesOnlyRoundOff) {
   EXPECT_LT(df, 1e-6 * fmax);
 }
 
+// The per-grain entries of the step plan in 16 bits (StepPlan::own16) are the same entries as
+// the 32-bit ones in the same order: the same bits, step after step and across rebuilds.
+TEST(Tiles, SixteenBitEntriesGiveTheBitsOfThirtyTwoBitOnes) {
+  Knobs knobs;
+  struct Compact {
+    bool was = compact_plan_entries();
+    ~Compact() { compact_plan_entries() = was; }
+  } compact;
+  compact_plan_entries() = true;
+  System a = compressed(16, 1);
+  compact_plan_entries() = false;
+  System b = compressed(16, 1);
+  ASSERT_FALSE(a.plan.own16.empty());
+  ASSERT_TRUE(a.plan.own.empty());
+  ASSERT_TRUE(b.plan.own16.empty());
+  ASSERT_FALSE(b.plan.own.empty());
+  EXPECT_EQ(a.rebuilds, b.rebuilds);
+  EXPECT_EQ(a.grains.x, b.grains.x);
+  EXPECT_EQ(a.grains.vy, b.grains.vy);
+  EXPECT_EQ(a.grains.fx, b.grains.fx);
+  EXPECT_EQ(a.grains.torque, b.grains.torque);
+  EXPECT_EQ(a.pairs.spring, b.pairs.spring);
+}
+
+// A tile with 2^15 pairs or more has entries 2q + 1 >= 2^16: its plan keeps the 32-bit form
+// (16 bits would wrap and add other pairs' forces). 12 000 disks of a triangular lattice, 3
+// listed pairs each, in one tile: ~36 000 pairs. Compressed by 0.2 % and jittered, so every
+// grain feels a different force.
+TEST(Tiles, ATileOfMoreThan2To15PairsKeepsThirtyTwoBitEntries) {
+  Knobs knobs;
+  constexpr int kCols = 100, kRows = 120;
+  const double d = 2 * test::kRav, h = 0.8660254037844386 * d;
+  std::vector<test::Disk> disks;
+  Rng rng(5);
+  for (int k = 0; k < kRows; ++k)
+    for (int c = 0; c < kCols; ++c) {
+      test::Disk disk;
+      disk.x = (c + 0.25 + 0.5 * (k % 2)) * d + 1e-4 * d * (rng.uniform() - 0.5);
+      disk.y = 2 * d + k * h + 1e-4 * d * (rng.uniform() - 0.5);
+      disk.r = 1.002 * test::kRav;
+      disks.push_back(disk);
+    }
+  const Walls walls = test::make_walls(kCols * d, 0.0, 2 * d + (kRows - 1) * h + 2 * d);
+  const Model m = test::table_one_model(1e-7);
+  tile_grains() = std::size_t{1} << 14;
+  const System a = test::build(m, disks, walls, 0.3);  // compact_plan_entries() on: the default
+  ASSERT_EQ(a.plan.tiles(), 1u);
+  ASSERT_GE(a.pairs.size(), std::size_t{1} << 15);
+  EXPECT_TRUE(a.plan.own16.empty());
+  EXPECT_FALSE(a.plan.own.empty());
+  // The forces are those of the pairs: the same as with a tile per 1024 grains up to the order
+  // of each grain's sum, i.e. to rounding.
+  tile_grains() = 1024;
+  const System b = test::build(m, disks, walls, 0.3);
+  ASSERT_FALSE(b.plan.own16.empty());
+  double worst = 0, scale = 0;
+  for (std::size_t k = 0; k < a.grains.size(); ++k) {
+    worst = std::max(worst, std::fabs(a.grains.fx[k] - b.grains.fx[k]) + std::fabs(a.grains.fy[k] - b.grains.fy[k]));
+    scale = std::max(scale, std::fabs(b.grains.fy[k]));
+  }
+  ASSERT_GT(scale, 0.0);
+  EXPECT_LT(worst, 1e-12 * scale);
+}
+
 // advance_steps fuses the second half kick of one step with the first half kick and drift of
 // the next (one pass over each tile's grains, sim/forces.cpp): it must give the same bits as
 // one advance() per step, across rebuilds inside a batch, pairs across tiles, wall contacts,
