@@ -49,6 +49,31 @@ System compressed(std::size_t tile, int threads) {
   return s;
 }
 
+// Every bit of the state and of the per-contact results of two systems is the same.
+void expect_same_bits(const System& a, const System& b) {
+  EXPECT_EQ(a.rebuilds, b.rebuilds);
+  EXPECT_EQ(a.step, b.step);
+  EXPECT_EQ(a.time, b.time);
+  EXPECT_EQ(a.walls.y_top, b.walls.y_top);
+  EXPECT_EQ(a.walls.v_top, b.walls.v_top);
+  EXPECT_EQ(a.grains.x, b.grains.x);
+  EXPECT_EQ(a.grains.y, b.grains.y);
+  EXPECT_EQ(a.grains.vx, b.grains.vx);
+  EXPECT_EQ(a.grains.vy, b.grains.vy);
+  EXPECT_EQ(a.grains.omega, b.grains.omega);
+  EXPECT_EQ(a.grains.fx, b.grains.fx);
+  EXPECT_EQ(a.grains.fy, b.grains.fy);
+  EXPECT_EQ(a.grains.torque, b.grains.torque);
+  EXPECT_EQ(a.pairs.i, b.pairs.i);
+  EXPECT_EQ(a.pairs.spring, b.pairs.spring);
+  EXPECT_EQ(a.pairs.fn, b.pairs.fn);
+  EXPECT_EQ(a.pairs.ft, b.pairs.ft);
+  EXPECT_EQ(a.pairs.overlap, b.pairs.overlap);
+  EXPECT_EQ(a.wall.fn_bottom, b.wall.fn_bottom);
+  EXPECT_EQ(a.wall.ft_top, b.wall.ft_top);
+  EXPECT_EQ(a.grains.wall_spring_top, b.grains.wall_spring_top);
+}
+
 TEST(Tiles, AnyThreadCountGivesTheSameBitsWithPairsAcrossTiles) {
   Knobs knobs;
   parallel_min_iterations() = 1;  // thread even this small system
@@ -58,15 +83,7 @@ TEST(Tiles, AnyThreadCountGivesTheSameBitsWithPairsAcrossTiles) {
   ASSERT_GT(one.plan.cross.size(), 0u) << "no pair crosses a tile: the test would prove nothing";
   ASSERT_GT(contacts_in_force(one), 32);
   ASSERT_GT(one.rebuilds, 1);
-  EXPECT_EQ(one.step, two.step);
-  EXPECT_EQ(one.grains.x, two.grains.x);
-  EXPECT_EQ(one.grains.y, two.grains.y);
-  EXPECT_EQ(one.grains.vx, two.grains.vx);
-  EXPECT_EQ(one.grains.omega, two.grains.omega);
-  EXPECT_EQ(one.grains.fx, two.grains.fx);
-  EXPECT_EQ(one.grains.torque, two.grains.torque);
-  EXPECT_EQ(one.pairs.spring, two.pairs.spring);
-  EXPECT_EQ(one.wall.fn_bottom, two.wall.fn_bottom);
+  expect_same_bits(one, two);
 }
 
 // The schedule of the step loop's two phases (parallel_tile_pipeline): phase B of tile t only
@@ -140,12 +157,7 @@ TEST(Tiles, SixteenBitEntriesGiveTheBitsOfThirtyTwoBitOnes) {
   ASSERT_TRUE(a.plan.own.empty());
   ASSERT_TRUE(b.plan.own16.empty());
   ASSERT_FALSE(b.plan.own.empty());
-  EXPECT_EQ(a.rebuilds, b.rebuilds);
-  EXPECT_EQ(a.grains.x, b.grains.x);
-  EXPECT_EQ(a.grains.vy, b.grains.vy);
-  EXPECT_EQ(a.grains.fx, b.grains.fx);
-  EXPECT_EQ(a.grains.torque, b.grains.torque);
-  EXPECT_EQ(a.pairs.spring, b.pairs.spring);
+  expect_same_bits(a, b);
 }
 
 // A tile with 2^15 pairs or more has entries 2q + 1 >= 2^16: its plan keeps the 32-bit form
@@ -209,27 +221,8 @@ TEST(Tiles, BatchedStepsGiveTheBitsOfSingleSteps) {
       for (const WallTarget& w : targets) advance(a, w.y_bottom, w.y_top);
     }
     ASSERT_GT(a.rebuilds, rebuilds0 + 1) << "no rebuild inside a batch: the test would prove less";
-    EXPECT_EQ(a.rebuilds, b.rebuilds);
-    EXPECT_EQ(a.step, b.step);
-    EXPECT_EQ(a.time, b.time);
-    EXPECT_EQ(a.walls.y_top, b.walls.y_top);
-    EXPECT_EQ(a.walls.v_top, b.walls.v_top);
-    EXPECT_EQ(a.grains.x, b.grains.x) << threads;
-    EXPECT_EQ(a.grains.y, b.grains.y);
-    EXPECT_EQ(a.grains.vx, b.grains.vx);
-    EXPECT_EQ(a.grains.vy, b.grains.vy);
-    EXPECT_EQ(a.grains.omega, b.grains.omega);
-    EXPECT_EQ(a.grains.fx, b.grains.fx);
-    EXPECT_EQ(a.grains.fy, b.grains.fy);
-    EXPECT_EQ(a.grains.torque, b.grains.torque);
-    EXPECT_EQ(a.pairs.i, b.pairs.i);
-    EXPECT_EQ(a.pairs.spring, b.pairs.spring);
-    EXPECT_EQ(a.pairs.fn, b.pairs.fn);
-    EXPECT_EQ(a.pairs.ft, b.pairs.ft);
-    EXPECT_EQ(a.pairs.overlap, b.pairs.overlap);
-    EXPECT_EQ(a.wall.fn_bottom, b.wall.fn_bottom);
-    EXPECT_EQ(a.wall.ft_top, b.wall.ft_top);
-    EXPECT_EQ(a.grains.wall_spring_top, b.grains.wall_spring_top);
+    SCOPED_TRACE(threads);
+    expect_same_bits(a, b);
   }
 }
 
