@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 
 #include "sim/kicks.hpp"
@@ -179,24 +180,29 @@ StepPlan make_step_plan(System& s, std::size_t tile) {
       ++plan.own_start[static_cast<std::size_t>(pl.j[p]) + 1];
     }
   std::partial_sum(plan.own_start.begin(), plan.own_start.end(), plan.own_start.begin());
-  plan.own.resize(static_cast<std::size_t>(plan.own_start.back()));
-  {
+  // Entries 2q + 1 < 2^16 for every tile of fewer than 2^15 pairs: then 16 bits (own16), else
+  // 32 (own); decided before filling, so the two forms never coexist (the build is the peak
+  // of a restore's memory).
+  std::int32_t most = 0;
+  for (std::size_t t = 0; t < tiles; ++t) most = std::max(most, plan.pair_start[t + 1] - plan.pair_start[t]);
+  const auto fill_own = [&](auto& own) {
+    own.resize(static_cast<std::size_t>(plan.own_start.back()));
     std::vector<std::int32_t> at(plan.own_start.begin(), plan.own_start.end() - 1);
     // All pairs with j = k precede k's own run in the list, so one pass in pair order fills
     // each grain's entries j-side first.
+    using Entry = typename std::decay_t<decltype(own)>::value_type;
     for (std::size_t p = 0; p < m; ++p) {
       const std::size_t t = tile_of(pl.i[p]);
       if (t != tile_of(pl.j[p])) continue;
       const std::int32_t q = static_cast<std::int32_t>(p) - plan.pair_start[t];
-      plan.own[static_cast<std::size_t>(at[static_cast<std::size_t>(pl.j[p])]++)] = 2 * q + 1;
-      plan.own[static_cast<std::size_t>(at[static_cast<std::size_t>(pl.i[p])]++)] = 2 * q;
+      own[static_cast<std::size_t>(at[static_cast<std::size_t>(pl.j[p])]++)] = static_cast<Entry>(2 * q + 1);
+      own[static_cast<std::size_t>(at[static_cast<std::size_t>(pl.i[p])]++)] = static_cast<Entry>(2 * q);
     }
-  }
-  constexpr std::int32_t kCompact = 1 << 16;
-  if (compact_plan_entries() && std::all_of(plan.own.begin(), plan.own.end(), [](std::int32_t e) { return e < kCompact; })) {
-    plan.own16.assign(plan.own.begin(), plan.own.end());
-    plan.own = {};
-  }
+  };
+  if (compact_plan_entries() && most <= (1 << 15))
+    fill_own(plan.own16);
+  else
+    fill_own(plan.own);
 
   // Cross pairs (j in a later tile than i), listed for both tiles (2k: the tile's grain k is
   // the pair's i; 2k + 1: it is j), by grain and, for each grain, in pair order.

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cstdio>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <xxhash.h>
 
 #include "gs/version.hpp"
@@ -253,6 +256,11 @@ Restored restore_from(const ckpt::Checkpoint& c, bool take, const Config& cfg, c
     for (const char* name : {"i", "j"}) std::vector<std::int64_t>().swap(const_cast<std::vector<std::int64_t>&>(cg.integers(name, cw)));
     for (const char* name : {"normal_x", "normal_y"})
       std::vector<double>().swap(const_cast<std::vector<double>&>(cg.doubles(name, cw)));
+#if defined(__GLIBC__)
+    // The columns just freed may sit inside malloc's heap (its mmap threshold grows with the
+    // blocks it frees), which keeps them resident: give those pages back before the build.
+    malloc_trim(0);
+#endif
   }
   build_neighbors(s);
   try {
