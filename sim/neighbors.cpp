@@ -283,31 +283,18 @@ bool& compact_plan_entries() {
   return on;
 }
 
-bool needs_rebuild(const System& s) {
-  const auto& gr = s.grains;
-  const double W = s.walls.width;
-  const double half = 0.5 * s.model.skin;
-  const double limit = half * half;
-  const std::size_t n = gr.size();
-  if (s.x_ref.size() != n) return true;
-  bool any = false;
-  for (std::size_t k = 0; k < n && !any; ++k) {
-    const double dx = minimum_image(gr.x[k] - s.x_ref[k], W);
-    const double dy = gr.y[k] - s.y_ref[k];
-    any = dx * dx + dy * dy > limit;
-  }
-  return any;
-}
-
 namespace {
 
-// The skin criterion read off the skin references, and the watch's speed made twice the
-// fastest grain's (so that the next passes rarely find a faster one). For a pass that did not
-// read the references and found a grain faster than the watch allowed for.
-unsigned exact_skin_flags(System& s) {
+// The skin criterion read off the skin references (DriftFlag bits of a pass that reads them),
+// and the largest squared speed of a grain [m^2/s^2].
+struct SkinFlags {
+  unsigned flags;
+  double speed2;
+};
+SkinFlags exact_skin_flags(const System& s) {
   const auto& gr = s.grains;
   const std::size_t n = gr.size();
-  if (s.x_ref.size() != n) return kDriftChecked | kDriftMoved;
+  if (s.x_ref.size() != n) return {kDriftChecked | kDriftMoved, 0.0};
   const double half = 0.5 * s.model.skin, limit = half * half, near_limit = 0.25 * limit;
   bool moved = false, near = false;
   double v2 = 0;
@@ -319,11 +306,12 @@ unsigned exact_skin_flags(System& s) {
     near = near || d2 > near_limit;
     v2 = std::max(v2, gr.vx[k] * gr.vx[k] + gr.vy[k] * gr.vy[k]);
   }
-  s.skin_watch.speed = 2.0 * std::sqrt(v2);
-  return kDriftChecked | (moved ? kDriftMoved : 0u) | (near ? kDriftNear : 0u);
+  return {kDriftChecked | (moved ? kDriftMoved : 0u) | (near ? kDriftNear : 0u), v2};
 }
 
 }  // namespace
+
+bool needs_rebuild(const System& s) { return (exact_skin_flags(s).flags & kDriftMoved) != 0; }
 
 bool skin_after_drift(System& s, unsigned flags) {
   SkinWatch& w = s.skin_watch;
@@ -334,7 +322,11 @@ bool skin_after_drift(System& s, unsigned flags) {
       w.bound += w.speed * s.model.dt;
       return false;
     }
-    flags = exact_skin_flags(s);
+    // A grain faster than the watch allowed for: the exact criterion decides, and the watch's
+    // speed becomes twice the fastest grain's (so that the next passes rarely find a faster one).
+    const SkinFlags exact = exact_skin_flags(s);
+    flags = exact.flags;
+    w.speed = 2.0 * std::sqrt(exact.speed2);
   }
   if ((flags & kDriftMoved) != 0) return true;  // build_neighbors resets the watch
   w.bound = (flags & kDriftNear) != 0 ? half : 0.5 * half;

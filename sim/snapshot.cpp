@@ -36,6 +36,12 @@ const std::vector<double>& checked_column(const ckpt::Group& g, const std::strin
   return v;
 }
 
+// Frees a column of a checkpoint the caller gave up (restore(&&)) once the state holds it.
+template <class T>
+void give_up(const std::vector<T>& v) {
+  std::vector<T>().swap(const_cast<std::vector<T>&>(v));
+}
+
 // The same column copied into the engine's storage (sim/column.hpp); from a checkpoint the
 // caller gave up (take: restore(&&)), the checkpoint's copy is freed at once, so a large
 // restore holds the state once plus one column, not twice.
@@ -43,7 +49,7 @@ Column<double> sized_column(const ckpt::Group& g, bool take, const std::string& 
                             std::size_t rows, const std::string& key, const std::string& file) {
   const auto& v = checked_column(g, where, name, rows, key, file);
   Column<double> out = to_column(v);
-  if (take) std::vector<double>().swap(const_cast<std::vector<double>&>(v));
+  if (take) give_up(v);
   return out;
 }
 
@@ -145,7 +151,7 @@ Restored restore_from(const ckpt::Checkpoint& c, bool take, const Config& cfg, c
   const std::string gw = "/state/grains";
   Grains g;
   g.id = to_column(gg.integers("id", gw));
-  if (take) std::vector<std::int64_t>().swap(const_cast<std::vector<std::int64_t>&>(gg.integers("id", gw)));
+  if (take) give_up(gg.integers("id", gw));
   const std::size_t n = g.id.size();
   const auto column = [&](const char* name) { return sized_column(gg, take, gw, name, n, gw + "/id", file); };
   g.x = column("x");
@@ -253,9 +259,8 @@ Restored restore_from(const ckpt::Checkpoint& c, bool take, const Config& cfg, c
     h.j.push_back(static_cast<std::int32_t>(cj[q]));
   }
   if (take) {
-    for (const char* name : {"i", "j"}) std::vector<std::int64_t>().swap(const_cast<std::vector<std::int64_t>&>(cg.integers(name, cw)));
-    for (const char* name : {"normal_x", "normal_y"})
-      std::vector<double>().swap(const_cast<std::vector<double>&>(cg.doubles(name, cw)));
+    for (const char* name : {"i", "j"}) give_up(cg.integers(name, cw));
+    for (const char* name : {"normal_x", "normal_y"}) give_up(cg.doubles(name, cw));
 #if defined(__GLIBC__)
     // The columns just freed may sit inside malloc's heap (its mmap threshold grows with the
     // blocks it frees), which keeps them resident: give those pages back before the build.
