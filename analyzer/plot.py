@@ -4,7 +4,8 @@
     python3 plot.py DIR
 
 reads DIR/results.h5 and DIR/summary.json and writes DIR/figures/*.png:
-  loops.png        stress-strain loops of every cycle (sigma_yy and sigma_xx against eps_yy)
+  loops.png        stress-strain loops of every cycle (sigma_yy and sigma_xx against eps_yy), the
+                   loading branch solid, the unloading branch dashed
   modulus.png      K against sigma_yy (log-log) on both branches, with the power-law fit
   convergence.png  per-cycle loop distance (with the tolerance), loop area and peak stress
 plus the Section IV figures of plot_network.py when it sits beside this file.
@@ -21,6 +22,8 @@ try:
     import matplotlib.pyplot as plt
     import numpy as np
     import h5py
+    from matplotlib.lines import Line2D
+    from matplotlib.ticker import MaxNLocator
 except ImportError as e:  # granular-analyze turns exit 3 into a plain message
     print(f"plot.py: {e}", file=sys.stderr)
     sys.exit(3)
@@ -44,8 +47,13 @@ def scalar(summary, section, name):
 def cycle_colours(cycles):
     cmap = plt.get_cmap("viridis")
     lo, hi = min(cycles), max(cycles)
-    norm = matplotlib.colors.Normalize(vmin=lo, vmax=hi if hi > lo else lo + 1)
+    norm = matplotlib.colors.Normalize(vmin=lo, vmax=hi) if hi > lo else matplotlib.colors.Normalize(lo - 0.5, lo + 0.5)
     return cmap, norm
+
+
+def integer_ticks(axis):
+    """Cycle numbers: integer ticks only (one tick is enough, e.g. a run of a single cycle)."""
+    axis.set_major_locator(MaxNLocator(integer=True, min_n_ticks=1))
 
 
 def title_of(summary):
@@ -60,21 +68,27 @@ def plot_loops(f, summary, out):
     cycles = sorted(set(int(c) for c in t["cycle"]))
     cmap, norm = cycle_colours(cycles)
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), sharex=True, constrained_layout=True)
+    # Each branch drawn on its own (phase 1 loading, 2 unloading), told apart by the line style:
+    # which one lies above depends on the stress component, the cycle and the strain.
+    phases = ((1, "-", "loading"), (2, "--", "unloading")) if "phase" in t else ((None, "-", None),)
     for c in cycles:
-        m = t["cycle"] == c
-        for ax, key in zip(axes, ("sigma_yy", "sigma_xx")):
-            ax.plot(t["eps_yy"][m], t[key][m] * GPA, color=cmap(norm(c)), lw=1.2)
+        for phase, style, _ in phases:
+            m = (t["cycle"] == c) if phase is None else (t["cycle"] == c) & (t["phase"] == phase)
+            for ax, key in zip(axes, ("sigma_yy", "sigma_xx")):
+                ax.plot(t["eps_yy"][m], t[key][m] * GPA, color=cmap(norm(c)), lw=1.2, ls=style)
     axes[0].set_ylabel(r"$\sigma_{yy}$ [GPa]")
     axes[1].set_ylabel(r"$\sigma_{xx}$ [GPa]")
     for ax in axes:
         ax.set_xlabel(r"$\epsilon_{yy}$ [1]")
         ax.grid(alpha=0.3)
+        if phases[0][0] is not None:
+            ax.legend(handles=[Line2D([], [], color="0.25", lw=1.2, ls=style, label=f"{name} branch")
+                               for _, style, name in phases], loc="upper left", fontsize=9)
     sm = matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap)
     cb = fig.colorbar(sm, ax=axes, shrink=0.9)
     cb.set_label("cycle")
-    if len(cycles) <= 12:
-        cb.set_ticks(cycles)
-    fig.suptitle(f"Stress-strain loops of all cycles ({title_of(summary)}); loading above, unloading below")
+    integer_ticks(cb.ax.yaxis)
+    fig.suptitle(f"Stress-strain loops of all cycles ({title_of(summary)})")
     fig.savefig(os.path.join(out, "loops.png"), dpi=130)
     plt.close(fig)
 
@@ -145,7 +159,7 @@ def plot_convergence(f, summary, out):
         ax.set_xlabel("cycle")
         ax.set_xlim(c.min() - 0.5, c.max() + 0.5)
         ax.grid(alpha=0.3, which="both")
-        ax.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(integer=True))
+        integer_ticks(ax.xaxis)
     fig.suptitle(f"Convergence to the limit cycle ({title_of(summary)})")
     fig.savefig(os.path.join(out, "convergence.png"), dpi=130)
     plt.close(fig)

@@ -376,14 +376,62 @@ def plot_force_distribution(f, out_dir, written):
     _save(fig, out_dir, "force_distribution.png", written)
 
 
+def _place_radial_labels(fig, ax, step_deg=5.0):
+    """Puts the radial tick labels on the ray where they touch the fewest drawn curves and dots
+    (the most clearance on a tie), and blanks a label that still touches one. Geometry in display
+    pixels, from the labels' rendered extents and every vertex of the axes' lines."""
+    renderer = fig.canvas.get_renderer()
+    pts, pads = [], []
+    for line in ax.get_lines():
+        xy = line.get_xydata()
+        if len(xy) == 0:
+            continue
+        marker = line.get_marker() not in (None, "", "None", " ")
+        size = line.get_markersize() if marker else line.get_linewidth()
+        pts.append(line.get_transform().transform(xy))
+        pads.append(np.full(len(xy), 0.5 * size * fig.dpi / 72.0 + 1.0))
+    if not pts:
+        return
+    pts, pads = np.concatenate(pts), np.concatenate(pads)
+
+    def touching(label):
+        b = label.get_window_extent(renderer)
+        dx = np.maximum(np.maximum(b.x0 - pts[:, 0], pts[:, 0] - b.x1), 0)
+        dy = np.maximum(np.maximum(b.y0 - pts[:, 1], pts[:, 1] - b.y1), 0)
+        gap = np.hypot(dx, dy) - pads
+        return gap.min()
+
+    def labels():
+        ax.yaxis.get_tightbbox(renderer)   # places the tick labels for the current ray
+        lo, hi = ax.get_ylim()
+        return [(t, r) for t, r in zip(ax.yaxis.get_ticklabels(), ax.get_yticks())
+                if lo <= r <= hi and t.get_visible() and t.get_text()]
+
+    best = None
+    for angle in np.arange(0.0, 360.0, step_deg):
+        ax.set_rlabel_position(angle)
+        gaps = [touching(t) for t, _ in labels()]
+        if not gaps:
+            return
+        score = (sum(g <= 0 for g in gaps), -min(gaps))
+        if best is None or score < best[0]:
+            best = (score, angle)
+    ax.set_rlabel_position(best[1])
+    placed = labels()
+    ticks = [r for _, r in placed]
+    ax.set_yticks(ticks)
+    ax.set_yticklabels([t.get_text() if touching(t) > 0 else "" for t, _ in placed])
+
+
 def plot_fabric(f, out_dir, written):
     r = _table(f, "fabric/rose")
     t = _table(f, "fabric/tensor")
     if r is None or t is None:
         return
-    fig, axes = plt.subplots(1, 2, figsize=(11.5, 6.4), subplot_kw={"projection": "polar"})
+    fig, axes = plt.subplots(1, 2, figsize=(11.5, 6.9), subplot_kw={"projection": "polar"})
     phi = np.deg2rad(r["phi_deg"])
     width = np.pi / len(phi)
+    bin_deg = 180.0 / len(phi)
     grid = np.linspace(-np.pi, np.pi, 721)
     # Class rows of fabric/tensor: 0 all, 1 long, 2 short, 3 strong, 4 weak.
     panels = ((axes[0], "by branch vector length", ((0, "all", ALL_C), (1, "long", LONG_C), (2, "short", SHORT_C))),
@@ -391,29 +439,40 @@ def plot_fabric(f, out_dir, written):
     for ax, title, classes in panels:
         ax.set_theta_zero_location("N")   # phi = 0 along the loading axis y (up)
         ax.set_theta_direction(-1)        # phi grows towards +x (clockwise on the page)
+        data, fits = [], []
+        top = 0.0
         for k, cls, colour in classes:
             key = "density_" + cls
             if key not in r:
                 continue
             # A contact line at phi is also the line at phi + 180 deg: draw both halves.
             th, dd = np.r_[phi, phi + np.pi], np.r_[r[key], r[key]]
+            top = max(top, np.nanmax(dd))
+            what = f"{cls}: density per {bin_deg:g}° bin" + (" (bars)" if cls == "all" else " (dots)")
             if cls == "all":
-                ax.bar(th, dd, width=width * 0.95, color=colour, alpha=0.22, edgecolor=colour, lw=0.6)
+                data.append(ax.bar(th, dd, width=width * 0.95, color=colour, alpha=0.22, edgecolor=colour, lw=0.6,
+                                   label=what))
             else:
-                ax.plot(th, dd, "o", color=colour, ms=3.5)
+                data += ax.plot(th, dd, "o", color=colour, ms=3.5, label=what)
             rows = np.flatnonzero(t["class"] == k)
             if len(rows):
                 a_c, pc = t["a_c"][rows[0]], np.deg2rad(t["phi_c_deg"][rows[0]])
-                ax.plot(grid, 1 + a_c * np.cos(2 * (grid - pc)), color=colour, lw=1.7,
-                        label=f"{cls}: $a_c$ = {a_c:.3f}, $\\phi_c$ = {np.rad2deg(pc):.0f}°")
-        ax.set_rlabel_position(135)
+                curve = 1 + a_c * np.cos(2 * (grid - pc))
+                top = max(top, np.nanmax(curve))
+                fits += ax.plot(grid, curve, color=colour, lw=1.7,
+                                label=f"{cls}: $a_c$ = {a_c:.3f}, $\\phi_c$ = {np.rad2deg(pc):.0f}° (line)")
+        if top > 0:
+            ax.set_ylim(0, 1.08 * top)
         ax.set_xticks(np.deg2rad(np.arange(0, 360, 45)))
         ax.set_xticklabels(["0° (y)", "45°", "90° (x)", "135°", "180°", "225°", "270°", "315°"])
         ax.set_title(title, pad=18)
-        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=1)
+        # Two columns: the binned densities (bars, dots), then the fitted lines.
+        ax.legend(handles=data + fits, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=2, fontsize=8.5)
     fig.suptitle("Contact fabric: orientation density per class (1 = isotropic); lines "
                  r"$1 + a_c \cos 2(\phi - \phi_c)$ from $\langle n\,n\rangle$" + _cycle_note(f), y=1.05)
     fig.tight_layout()
+    for ax, _, _ in panels:
+        _place_radial_labels(fig, ax)
     _save(fig, out_dir, "fabric_rose.png", written)
 
 
