@@ -380,6 +380,7 @@ def _place_radial_labels(fig, ax, step_deg=5.0):
     """Puts the radial tick labels on the ray where they touch the fewest drawn curves and dots
     (the most clearance on a tie), and blanks a label that still touches one. Geometry in display
     pixels, from the labels' rendered extents and every vertex of the axes' lines."""
+    fig.canvas.draw()   # the label offsets are only final after a first draw
     renderer = fig.canvas.get_renderer()
     pts, pads = [], []
     for line in ax.get_lines():

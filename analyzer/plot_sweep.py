@@ -352,7 +352,8 @@ def quantity_panel(ax, ens, design, q, scale, ylabel, name):
                 if bad.any():
                     ax.plot(design.xv(runs[design.x][bad]), scale * runs[q][bad], "x", color=col, ms=7, mew=1.5)
                     extra["x"] = Line2D([], [], ls="", marker="x", color="0.3", mew=1.5, label="x: run not stationary")
-        elif any(v is not None and v[0] > 0 for v in ns):
+        if not flags and any(v is not None and v[0] > 0 for v in ns):
+            # Only ensemble/points counts them (runs_stationary): the point is marked, not the run.
             bad = np.array([v is not None and v[0] > 0 for v in ns], dtype=bool)
             ax.plot(xs[bad], y[bad], "s", ms=11, mfc="none", mec=col, mew=1.2)
             extra["x"] = Line2D([], [], ls="", marker="s", mfc="none", mec="0.3",
@@ -596,7 +597,7 @@ def convergence(ens):
         if any_line:
             ax.set_yscale("log")
         ax.set_xlabel("cycle")
-        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True, min_n_ticks=1))   # cycle numbers
         ax.set_title(mu_label(mu), fontsize=9.5)
         ax.grid(alpha=0.3, which="both")
         legend(ax, fontsize=7)
