@@ -58,3 +58,16 @@ add_test(NAME KillAnywhere.ResumedAfterKillsEndsBitIdentical
          COMMAND kill_harness --sim $<TARGET_FILE:granular-sim> --kills 6 --seed 1
                  --workdir ${CMAKE_CURRENT_BINARY_DIR}/kill-work)
 set_tests_properties(KillAnywhere.ResumedAfterKillsEndsBitIdentical PROPERTIES TIMEOUT 600)
+
+# ---- The figure scripts (analyzer/plot.py, plot_network.py, plot_sweep.py) -------------------
+# Python tests on synthetic results.h5 files (tests/plot_fixtures.py), run by the interpreter the
+# analyzer runs its scripts with (GS_PYTHON, analyzer/CMakeLists.txt). `ctest -R plot` runs them
+# alone; GS_PLOT_SCRIPTS_DIR=DIR (environment) checks the scripts in DIR instead.
+foreach(case two_delta_one_mu three_by_two one_delta_three_mu missing_tables)
+  add_test(NAME plot_sweep.${case} COMMAND ${GS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_sweep.py ${case})
+  set_tests_properties(plot_sweep.${case} PROPERTIES TIMEOUT 300 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
+endforeach()
+foreach(case loops_and_cycle_ticks fabric_rose)
+  add_test(NAME plot_run.${case} COMMAND ${GS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_run.py ${case})
+  set_tests_properties(plot_run.${case} PROPERTIES TIMEOUT 300 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
+endforeach()
