@@ -30,6 +30,7 @@ other errors.
 import csv
 import os
 import sys
+import textwrap
 
 try:
     import matplotlib
@@ -254,6 +255,12 @@ def no_data(ax, text):
             wrap=True)
 
 
+def suptitle(fig, text):
+    """The figure's title, wrapped to the figure's width (a one-panel figure is narrow)."""
+    width = max(40, int(13 * fig.get_figwidth()))
+    fig.suptitle("\n".join(textwrap.fill(part, width) for part in text.split("\n")), fontsize=9)
+
+
 def say(name, text):
     print(f"plot_sweep.py: {name}: {text}", file=sys.stderr)
 
@@ -405,7 +412,7 @@ def quantity_figure(ens, name, title, panels, shape, figsize, sharex=False):
         plt.close(fig)
         raise Skip("no finite value of " + ", ".join(q for q, *_ in panels) + " in ensemble/points")
     against = "against polydispersity" if design.x == "delta" else "against friction (a single $\\delta$)"
-    fig.suptitle(f"{title} {against}\n({note_of(ens)})", fontsize=9)
+    suptitle(fig, f"{title} {against}\n({note_of(ens)})")
     fig.tight_layout()
     return fig, drawn
 
@@ -499,9 +506,9 @@ def fig3(ens):
     if not drawn:
         plt.close(fig)
         raise Skip("ensemble/fn_by_length has no bin with contacts")
-    fig.suptitle(f"Fig. 3: mean normal force by branch vector length, one panel per $\\mu$ present\n"
-                 f"(bins with >= {MIN_BIN_CONTACTS} contacts; bars: standard error over the runs where "
-                 "there are two or more)", fontsize=9)
+    suptitle(fig, f"Fig. 3: mean normal force by branch vector length, one panel per $\\mu$ present\n"
+                  f"(bins with >= {MIN_BIN_CONTACTS} contacts; bars: standard error over the runs where "
+                  "there are two or more)")
     fig.tight_layout()
     return fig, drawn
 
@@ -549,9 +556,9 @@ def orientation_fig(ens, name, col):
     if not drawn:
         plt.close(fig)
         raise Skip("ensemble/orientation has no bin with contacts")
-    fig.suptitle(("Fig. 7: normal" if normal else "Fig. 8: tangential") + " force by contact orientation at the "
-                 "limit-cycle peak, one panel per $\\mu$ present\n(bars: standard error over the runs where there "
-                 "are two or more)", fontsize=9)
+    suptitle(fig, ("Fig. 7: normal" if normal else "Fig. 8: tangential") + " force by contact orientation at "
+             "the limit-cycle peak, one panel per $\\mu$ present\n(bars: standard error over the runs where there "
+             "are two or more)")
     fig.tight_layout()
     return fig, drawn
 
@@ -605,9 +612,8 @@ def convergence(ens):
     if not drawn:
         plt.close(fig)
         raise Skip("ensemble/convergence has no loop distance (every run has a single cycle)")
-    fig.suptitle("Convergence of the hysteresis loops: mean distance to the previous loop, one panel per $\\mu$ "
-                 "present\n(over the runs that reached the cycle; bars: standard error where there are two or more)",
-                 fontsize=9)
+    suptitle(fig, "Convergence of the hysteresis loops: mean distance to the previous loop, one panel per "
+             "$\\mu$ present\n(over the runs that reached the cycle; bars: standard error where there are two or more)")
     fig.tight_layout()
     return fig, drawn
 

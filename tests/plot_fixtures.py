@@ -519,3 +519,23 @@ def integer_tick_problems(fig, name):
         if bad:
             problems.append(f"{name}: the cycle axis ({which}) has non-integer ticks {bad}")
     return problems
+
+
+def clipped_texts(fig):
+    """Titles and legends that reach beyond the figure's edge (cut off in the PNG)."""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    box = fig.bbox
+    items = list(fig.texts) + ([fig._suptitle] if getattr(fig, "_suptitle", None) is not None else [])
+    for ax in fig.axes:
+        items += [ax.title, ax._left_title, ax._right_title]
+        if ax.get_legend() is not None:
+            items.append(ax.get_legend())
+    out = []
+    for item in items:
+        if not item.get_visible() or (hasattr(item, "get_text") and not item.get_text()):
+            continue
+        b = item.get_window_extent(renderer)
+        if b.x0 < box.x0 - 2 or b.x1 > box.x1 + 2 or b.y0 < box.y0 - 2 or b.y1 > box.y1 + 2:
+            out.append(item.get_text() if hasattr(item, "get_text") else "a legend")
+    return out

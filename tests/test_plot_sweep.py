@@ -74,6 +74,9 @@ def check_figures(figures, expect_names, deltas, mus, every_panel_has_data=True)
         if shown_m != want_m:
             problems.append(f"{name}: shows mu {sorted(shown_m)}, the tables have {sorted(want_m)}")
         problems += fx.integer_tick_problems(fig, name)
+        cut = fx.clipped_texts(fig)
+        if cut:
+            problems.append(f"{name}: cut off at the figure's edge: {cut}")
     return problems
 
 
