@@ -59,10 +59,7 @@ def case_loops_and_cycle_ticks():
             if not (re.search(r"(?<!un)loading", legend) and re.search(r"unloading", legend)):
                 problems.append(f"{tag}: loops.png's legend does not name the loading and unloading branches "
                                 f"(legend: {legend!r})")
-            found = 0
             for name, fig in figures.items():
-                axes = fx.cycle_axes(fig)
-                found += len(axes)
                 problems += [f"{tag}: {p}" for p in fx.integer_tick_problems(fig, name)]
             if not fx.cycle_axes(loops):
                 problems.append(f"{tag}: loops.png has no axis labelled 'cycle' (the colour bar)")
