@@ -143,6 +143,9 @@ constexpr std::string_view kContactLaws[] = {"linear", "hertz_mindlin"};
 // How the strain rate of the cycles is set (sim/protocol.cpp, steer_interval).
 constexpr std::string_view kRateControls[] = {"inertial", "constant"};
 
+// How the limit cycle is recognised (sim/stationarity.hpp; sim/protocol.cpp, branch).
+constexpr std::string_view kStationarityTests[] = {"statistical", "loop_distance"};
+
 constexpr EnumName<DampingMode> kDampingModes[] = {
     {"restitution", DampingMode::Restitution},
     {"coefficient", DampingMode::Coefficient},
@@ -299,8 +302,20 @@ constexpr Parameter kParameters[] = {
             "cycles at most, stationary loop or not"),
     integer(GS_KEY(loading, min_cycles), 1, 1'000'000, "1",
             "cycles at least before a limit cycle may be declared", "<= loading.max_cycles"),
+    text(GS_KEY(loading, stationarity), kStationarityTests, "-",
+         "how the limit cycle is recognised: \"statistical\": over the last "
+         "loading.stationarity_window cycles (cycle 1 excluded), neither a linear drift nor a step of the "
+         "loop area, the peak sigma_yy or the residual porosity is significant against the cycles' scatter "
+         "(1 % level) unless it is below loading.stationarity_tolerance relative (docs/MODEL.md); "
+         "\"loop_distance\": successive loops differ by less than loading.loop_tolerance"),
+    integer(GS_KEY(loading, stationarity_window), 4, 12, "1",
+            "cycles in the window of the statistical limit-cycle test"),
+    real(GS_KEY(loading, stationarity_tolerance), above(0), at_most(1), "1",
+         "statistical test: a drift or step across the window below this fraction of the series' mean is "
+         "negligible whatever the scatter"),
     real(GS_KEY(loading, loop_tolerance), above(0), kUnbounded, "1",
-         "limit cycle when successive loops differ by less than this: RMS of the sigma_yy difference on the strain grid / peak sigma_yy"),
+         "loop_distance test: limit cycle when successive loops differ by less than this: RMS of the "
+         "sigma_yy difference on the strain grid / peak sigma_yy"),
 
     real(GS_KEY(safety, max_overlap), above(0), at_most(2), "1",
          "the run fails if an overlap exceeds this x the smaller radius of the pair (2: one disk inside the other)"),

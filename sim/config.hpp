@@ -81,6 +81,14 @@ struct Config {
     std::int64_t samples_per_branch = 100;
     std::int64_t max_cycles = 30;
     std::int64_t min_cycles = 3;
+    // How the limit cycle is recognised (sim/stationarity.hpp, docs/MODEL.md "Limit cycle"):
+    // "statistical": no drift or step of the loop area, peak sigma_yy and residual porosity
+    // over the last `stationarity_window` cycles stands out of their scatter by more than
+    // `stationarity_tolerance` relative; "loop_distance": successive loops differ by less
+    // than `loop_tolerance`.
+    std::string stationarity = "statistical";
+    std::int64_t stationarity_window = 6;
+    double stationarity_tolerance = 1e-3;
     double loop_tolerance = 1e-3;     // limit cycle when successive loops differ by less
     bool operator==(const Loading&) const = default;
   } loading;

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "sim/measure.hpp"
+#include "sim/stationarity.hpp"
 
 namespace gs {
 
@@ -341,16 +342,18 @@ BoundaryReport Protocol::branch(System& s, const std::function<void(const Progre
   }
 
   BoundaryReport r{Boundary::CycleCompleted, {cycle_completed_event(s)}, false};
+  const bool stationary = limit_cycle_reached(r.events.front());
   add_integrator_stats(r, s);
-  const bool stationary = st_.cycle >= cfg_.loading.min_cycles && st_.last_loop_distance >= 0 &&
-                          st_.last_loop_distance < cfg_.loading.loop_tolerance;
   if (stationary || st_.cycle >= cfg_.loading.max_cycles) {
     st_.phase = Phase::Finished;
     st_.finish_reason = stationary ? "limit_cycle" : "max_cycles";
     if (stationary) {
       ckpt::Event lc = make_event("limit_cycle_reached");
-      lc.with("cycle", st_.cycle).with("loop_distance", st_.last_loop_distance)
-          .with("tolerance", cfg_.loading.loop_tolerance);
+      lc.with("cycle", st_.cycle).with("criterion", cfg_.loading.stationarity)
+          .with("loop_distance", st_.last_loop_distance);
+      if (cfg_.loading.stationarity == "loop_distance") lc.with("tolerance", cfg_.loading.loop_tolerance);
+      else
+        lc.with("window", cfg_.loading.stationarity_window).with("tolerance", cfg_.loading.stationarity_tolerance);
       r.events.push_back(lc);
     }
     r.finished = true;
@@ -383,6 +386,11 @@ ckpt::Event Protocol::cycle_completed_event(const System& s) {
     st_.last_loop_distance = -1.0;
   }
   st_.previous_loop = loop;
+  const std::size_t S = static_cast<std::size_t>(cfg_.loading.samples_per_branch);
+  const double sigma_peak = smp.size() > S ? smp[S].sigma_yy : 0.0;
+  st_.cycle_loop_area.push_back(area);
+  st_.cycle_sigma_yy_peak.push_back(sigma_peak);
+  st_.cycle_residual_porosity.push_back(smp.back().porosity);
 
   // Achieved inertial number I = rate 2Rav sqrt(rho / P), P = (sigma_xx + sigma_yy) / 2,
   // at the peak and at half the maximum strain of the loading branch.
@@ -390,18 +398,46 @@ ckpt::Event Protocol::cycle_completed_event(const System& s) {
     const double P = 0.5 * (m.sigma_xx + m.sigma_yy);
     return P > 0 ? m.strain_rate * 2.0 * cfg_.packing.mean_radius * std::sqrt(cfg_.packing.density / P) : -1.0;
   };
-  const std::size_t S = static_cast<std::size_t>(cfg_.loading.samples_per_branch);
   ckpt::Event e = make_event("cycle_completed");
   e.with("cycle", st_.cycle)
       .with("step", s.step)
       .with("steps", s.step - smp.front().step)
-      .with("sigma_yy_peak", smp.size() > S ? smp[S].sigma_yy : 0.0)
+      .with("sigma_yy_peak", sigma_peak)
       .with("loop_area", area)
       .with("loop_distance", st_.last_loop_distance)
       .with("residual_porosity", smp.back().porosity)
       .with("inertial_number_peak", smp.size() > S ? inertial(smp[S]) : -1.0)
       .with("inertial_number_mid", smp.size() > S / 2 ? inertial(smp[S / 2]) : -1.0);
   return e;
+}
+
+bool Protocol::limit_cycle_reached(ckpt::Event& e) const {
+  const Config::Loading& L = cfg_.loading;
+  if (L.stationarity == "loop_distance")
+    return st_.cycle >= L.min_cycles && st_.last_loop_distance >= 0 && st_.last_loop_distance < L.loop_tolerance;
+  // Cycle 1 starts from the compacted state, not from the end of an unloading: its loop is a
+  // transient by construction and never enters the window. (A run resumed from a checkpoint
+  // that predates the series holds only the cycles since the resume, cycle 1 not among them.)
+  const auto from_cycle_2 = [&](const std::vector<double>& v) {
+    const std::size_t later = static_cast<std::size_t>(std::max<std::int64_t>(st_.cycle - 1, 0));
+    return std::span<const double>(v).last(std::min(v.size(), later));
+  };
+  const std::size_t w = static_cast<std::size_t>(L.stationarity_window);
+  const StationarityVerdict v = test_stationarity(
+      {from_cycle_2(st_.cycle_loop_area), from_cycle_2(st_.cycle_sigma_yy_peak),
+       from_cycle_2(st_.cycle_residual_porosity)},
+      w, L.stationarity_tolerance);
+  // The largest significance over the series (statistic / its critical value; <= 1 passes
+  // unless the tolerance settles it), for the journal's record of the approach to the limit.
+  // A noiseless series makes it infinite; the journal's JSON has no infinity, so it is capped.
+  if (from_cycle_2(st_.cycle_loop_area).size() >= w) {
+    double worst = 0;
+    for (const SeriesTest& t : v.series)
+      worst = std::max({worst, t.trend_t / trend_critical_value(w), t.step_t / step_critical_value(w)});
+    e.with("stationarity_statistic", std::min(worst, 1e9));
+  }
+  e.with("stationary", v.stationary);
+  return v.stationary && st_.cycle >= L.min_cycles;
 }
 
 void Protocol::capture_peak(const System& s) {

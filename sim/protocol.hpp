@@ -54,6 +54,11 @@ struct ProtocolState {
   std::int64_t interval = 0, interval_start = 0, interval_steps = 0;
   double last_loop_distance = -1;  // < 0 before two loops exist
   std::vector<double> previous_loop;  // sigma_yy of the last complete loop [Pa]
+  // Per completed cycle, in cycle order (entry k - 1 is cycle k): the series of the
+  // statistical limit-cycle test (sim/stationarity.hpp).
+  std::vector<double> cycle_loop_area;          // [J/m^3]
+  std::vector<double> cycle_sigma_yy_peak;      // [Pa]
+  std::vector<double> cycle_residual_porosity;  // [1]
   std::string rng_state;
   std::string finish_reason;       // "limit_cycle" or "max_cycles" once finished
 };
@@ -128,6 +133,9 @@ class Protocol {
   void check_health(const System& s) const;
   void capture_peak(const System& s);
   ckpt::Event cycle_completed_event(const System& s);
+  // Whether the loop is stationary after the cycle just completed, by loading.stationarity;
+  // adds the test's figures to the cycle_completed event `e`.
+  bool limit_cycle_reached(ckpt::Event& e) const;
 
   Config cfg_;
   ProtocolState st_;

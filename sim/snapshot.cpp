@@ -134,7 +134,9 @@ ckpt::Checkpoint make_checkpoint(const System& s, const ProtocolState& p, const 
                       {"interval_steps", p.interval_steps},
                       {"last_loop_distance", p.last_loop_distance}, {"rng_state", p.rng_state},
                       {"finish_reason", p.finish_reason}};
-  proto.columns = {{"previous_loop_sigma_yy", p.previous_loop}};
+  proto.columns = {{"previous_loop_sigma_yy", p.previous_loop}, {"cycle_loop_area", p.cycle_loop_area},
+                   {"cycle_sigma_yy_peak", p.cycle_sigma_yy_peak},
+                   {"cycle_residual_porosity", p.cycle_residual_porosity}};
   c.groups = {{"state/grains", grains}, {"state/contacts", contacts}, {"state/walls", walls},
               {"state/protocol", proto}, {"samples", samples_group(rec.samples)}};
   for (const auto& [name, group] : rec.peak) c.groups[name] = group;
@@ -213,6 +215,12 @@ Restored restore_from(const ckpt::Checkpoint& c, bool take, const Config& cfg, c
   p.rng_state = pg.text("rng_state", pw);
   p.finish_reason = pg.text("finish_reason", pw);
   p.previous_loop = pg.doubles("previous_loop_sigma_yy", pw);
+  // The per-cycle series of the statistical limit-cycle test; a checkpoint written before
+  // they were recorded has none, and the test then counts its window from the resume on.
+  for (auto [name, series] : {std::pair{"cycle_loop_area", &p.cycle_loop_area},
+                              std::pair{"cycle_sigma_yy_peak", &p.cycle_sigma_yy_peak},
+                              std::pair{"cycle_residual_porosity", &p.cycle_residual_porosity}})
+    if (pg.columns.count(name)) *series = pg.doubles(name, pw);
 
   // Masses and inertia are state, not recomputed: the checkpoint is the exact truth.
   const double r_min = *std::min_element(g.radius.begin(), g.radius.end());

@@ -74,6 +74,9 @@ Config unusual_config() {
   c.loading.samples_per_branch = 250;
   c.loading.max_cycles = 30;
   c.loading.min_cycles = 30;
+  c.loading.stationarity = "loop_distance";
+  c.loading.stationarity_window = 8;
+  c.loading.stationarity_tolerance = 2e-3;
   c.loading.loop_tolerance = 0.005;
   c.safety.max_overlap = 0.25;
   c.safety.check_interval = 50;
@@ -101,15 +104,15 @@ TEST(Config, EveryKeyHasAUnitRangeAndMeaning) {
 }
 
 TEST(Config, TableCoversEveryFieldOfConfig) {
-  // Config has 45 fields (9 sections); a field without a row would never be read or written.
-  EXPECT_EQ(parameter_table().size(), 45u);
+  // Config has 48 fields (9 sections); a field without a row would never be read or written.
+  EXPECT_EQ(parameter_table().size(), 48u);
   std::set<std::string> keys;
   for (const ParameterInfo& p : parameter_table()) keys.insert(p.key);
   EXPECT_EQ(keys.size(), parameter_table().size()) << "duplicate keys";
   for (const char* key : {"packing.grains", "packing.polydispersity", "packing.seed",
                           "packing.file", "contact.law", "damping.mode", "time.step",
                           "neighbors.skin", "compaction.relax_max_time", "loading.min_cycles",
-                          "safety.check_interval"})
+                          "loading.stationarity", "loading.stationarity_window", "safety.check_interval"})
     EXPECT_TRUE(keys.count(key)) << key;
 }
 
