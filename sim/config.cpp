@@ -246,7 +246,8 @@ constexpr Parameter kParameters[] = {
          "drag rate on velocities relative to the affine field; 0 = none"),
 
     real(GS_KEY(time, step_fraction), above(0), at_most(0.1), "1",
-         "time step dt / t_c, t_c = contact duration of the two smallest grains"),
+         "time step dt / t_c, t_c = contact duration of the two smallest grains (0.1: the production "
+         "step, docs/MODEL.md \"Time step\"; 0.02: the paper's resolution, 50 steps per contact)"),
     real(GS_KEY(time, step), at_least(0), kUnbounded, "s",
          "explicit time step dt; 0 = time.step_fraction x t_c", "<= 0.1 t_c when > 0"),
 

@@ -48,7 +48,9 @@ struct Config {
     bool operator==(const Damping&) const = default;
   } damping;
   struct Time {
-    double step_fraction = 0.02;      // dt / t_c of the two smallest grains
+    // dt / t_c of the two smallest grains. 0.1 is the production step (docs/MODEL.md, "Time
+    // step": the ARKODE comparison and the ensemble check); 0.02 is the paper's resolution.
+    double step_fraction = 0.1;
     double step = 0.0;                // explicit dt [s]; 0 = derived from step_fraction
     bool operator==(const Time&) const = default;
   } time;

@@ -1,5 +1,6 @@
 #include "sim/runner.hpp"
 
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -133,6 +134,7 @@ class Driver {
   int loop(System& s, Protocol& proto) {
     const std::int64_t start_step = s.step;
     const auto loop_start = std::chrono::steady_clock::now();
+    cpu_start_ = process_cpu_seconds();
     const auto progress = [&](const Progress& p) {
       view_.update(p, start_step);
       poll();
@@ -300,7 +302,17 @@ class Driver {
         .with("sampling_seconds", proto.sampling_seconds())
         .with("checkpoint_seconds", persist_seconds_)
         .with("checkpoint_thread_seconds", background_seconds_)
-        .with("overhead_fraction", total > 0 ? (proto.sampling_seconds() + persist_seconds_) / total : 0.0);
+        .with("overhead_fraction", total > 0 ? (proto.sampling_seconds() + persist_seconds_) / total : 0.0)
+        .with("cpu_seconds", process_cpu_seconds() - cpu_start_);
+  }
+
+  // CPU time of every thread of the process: the step loop's, the checkpoint writer's. A
+  // sweep worker runs its points one after the other, so the difference over one run's loop
+  // is that run's.
+  static double process_cpu_seconds() {
+    timespec t{};
+    ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
   }
 
   // A checkpoint that cannot be written (disk full, read-only directory) ends the run with
@@ -353,6 +365,7 @@ class Driver {
   double last_cycle_steps_ = 0;  // steps of the last completed cycle (ETA)
   double persist_seconds_ = 0;     // the run's time at checkpoint boundaries, this process
   double background_seconds_ = 0;  // the writer thread's time, overlapping the run
+  double cpu_start_ = 0;           // process CPU seconds when this process's loop began
   std::optional<Pending> pending_;  // the checkpoint being written, if any
   std::string rng_state_;
 };
