@@ -110,7 +110,7 @@ def main():
 
     print(f"\nPaired: the same compacted packing cycled at dt = {PRODUCTION} t_c and at {PAPER} t_c; "
           "relative difference [%], mean +- standard error over the packings")
-    print("\n| delta | packings | " + " | ".join(QUANTITIES) + " |\n|---" * (len(QUANTITIES) + 2) + "|")
+    print("\n| delta | packings | " + " | ".join(QUANTITIES) + " |\n" + "|---" * (len(QUANTITIES) + 2) + "|")
     for d in deltas:
         base = {r["seed"]: r for r in rows if r["route"] == "pair" and r["delta"] == d and r["step_fraction"] == PAPER}
         prod = {r["seed"]: r for r in rows if r["route"] == "pair" and r["delta"] == d and r["step_fraction"] == PRODUCTION}
@@ -123,7 +123,7 @@ def main():
 
     print(f"\nEnsembles: every run at a dt (the whole protocol, and the paired cycles); mean at {PAPER} t_c, "
           f"and the relative difference of the mean at {PRODUCTION} t_c [%] +- its standard error")
-    print("\n| delta | runs per dt | " + " | ".join(QUANTITIES) + " |\n|---" * (len(QUANTITIES) + 2) + "|")
+    print("\n| delta | runs per dt | " + " | ".join(QUANTITIES) + " |\n" + "|---" * (len(QUANTITIES) + 2) + "|")
     for d in deltas:
         cells = []
         for q in QUANTITIES:
