@@ -47,6 +47,15 @@ struct Pool {
   double value() const { return count > 0 ? sum / count : kNaN; }
 };
 
+// Runs among `members` that finished at the limit cycle; NaN when no member's flag is known,
+// so that an ensemble of runs without journals does not claim that none became stationary.
+double stationary_count(const std::vector<RunAnalysis>& runs, const std::vector<std::size_t>& members) {
+  double known = 0, yes = 0;
+  for (const std::size_t r : members)
+    if (runs[r].stationary) ++known, yes += *runs[r].stationary ? 1 : 0;
+  return known > 0 ? yes : kNaN;
+}
+
 }  // namespace
 
 Stats stats(const std::vector<double>& values) {
@@ -164,7 +173,8 @@ Report aggregate(const std::vector<RunAnalysis>& runs, const EnsembleOptions& o)
   }
   {
     Table t;
-    t.description = "one row per run: its (delta, mu) and the ensemble quantities";
+    t.description = "one row per run: its (delta, mu), whether it finished at the limit cycle (stationary 1/0, NaN "
+                    "unknown) and the ensemble quantities";
     std::vector<double> idx, delta, mu;
     for (std::size_t r = 0; r < runs.size(); ++r) {
       idx.push_back(static_cast<double>(r));
@@ -174,6 +184,9 @@ Report aggregate(const std::vector<RunAnalysis>& runs, const EnsembleOptions& o)
     t.add("run", "1", idx);
     t.add("delta", "1", delta);
     t.add("mu", "1", mu);
+    std::vector<double> flag;
+    for (const RunAnalysis& r : runs) flag.push_back(r.stationary ? (*r.stationary ? 1.0 : 0.0) : kNaN);
+    t.add("stationary", "1", flag);
     for (std::size_t q = 0; q < quantities.size(); ++q) {
       std::vector<double> c;
       for (std::size_t r = 0; r < runs.size(); ++r) c.push_back(values[r][q]);
@@ -183,14 +196,16 @@ Report aggregate(const std::vector<RunAnalysis>& runs, const EnsembleOptions& o)
   }
   {
     Table t;
-    t.description = "one row per (delta, mu): number of runs, and per quantity the mean over the runs, the sample "
-                    "standard deviation and the standard error of the mean (std / sqrt(runs))";
-    std::vector<double> delta, mu, n;
+    t.description = "one row per (delta, mu): number of runs, how many of them finished at the limit cycle "
+                    "(runs_stationary), and per quantity the mean over the runs, the sample standard deviation and the "
+                    "standard error of the mean (std / sqrt(runs))";
+    std::vector<double> delta, mu, n, n_stationary;
     std::vector<std::vector<double>> mean(quantities.size()), sd(quantities.size()), sem(quantities.size());
     for (const auto& [key, members] : groups) {
       delta.push_back(key.first);
       mu.push_back(key.second);
       n.push_back(static_cast<double>(members.size()));
+      n_stationary.push_back(stationary_count(runs, members));
       for (std::size_t q = 0; q < quantities.size(); ++q) {
         std::vector<double> v;
         for (const std::size_t r : members) v.push_back(values[r][q]);
@@ -203,6 +218,7 @@ Report aggregate(const std::vector<RunAnalysis>& runs, const EnsembleOptions& o)
     t.add("delta", "1", delta);
     t.add("mu", "1", mu);
     t.add("runs", "1", n);
+    t.add("runs_stationary", "1", n_stationary);
     for (std::size_t q = 0; q < quantities.size(); ++q) {
       const std::string u = unit_of(quantities[q]);
       t.add(std::string(quantities[q].name) + "_mean", u, mean[q]);

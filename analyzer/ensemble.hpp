@@ -5,7 +5,9 @@
 // convergence of the loops). docs/ANALYSIS.md, section "Sweeps".
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "analyzer/report.hpp"
@@ -13,8 +15,14 @@
 namespace gs::analysis {
 
 struct RunAnalysis {
+  RunAnalysis() = default;
+  RunAnalysis(std::string run_name, Report analysis, std::optional<bool> finished_stationary = std::nullopt)
+      : name(std::move(run_name)), report(std::move(analysis)), stationary(finished_stationary) {}
+
   std::string name;                   // the run directory's name (DIR/runs/NAME)
   Report report;                      // its analysis (analyze_run, or read back from results.h5)
+  std::optional<bool> stationary;     // finished at the limit cycle (the journal's finish_reason);
+                                      // unknown when not given
 };
 
 struct EnsembleOptions {
@@ -47,11 +55,13 @@ struct Quantity {
 };
 const std::vector<Quantity>& ensemble_quantities();
 
-// Tables: ensemble/points (one row per (delta, mu): runs and QUANTITY_mean, _std, _sem),
-// ensemble/runs (one row per run), ensemble/fn_by_length (Fig. 3), ensemble/orientation
-// (Figs. 7-8), ensemble/convergence (loop distance per cycle), ensemble/trend_delta/QUANTITY
-// (slope of the quantity against delta per mu, over the runs) and ensemble/trend_mu/QUANTITY
-// (against mu per delta); section "ensemble" (runs, points, k_stress).
+// Tables: ensemble/points (one row per (delta, mu): runs, runs_stationary (NaN when no run's
+// flag is known) and QUANTITY_mean, _std, _sem), ensemble/runs (one row per run: its (delta,
+// mu), stationary 1/0/NaN, the quantities), ensemble/fn_by_length (Fig. 3),
+// ensemble/orientation (Figs. 7-8), ensemble/convergence (loop distance per cycle),
+// ensemble/trend_delta/QUANTITY (slope of the quantity against delta per mu, over the runs)
+// and ensemble/trend_mu/QUANTITY (against mu per delta); section "ensemble" (runs, points,
+// k_stress).
 Report aggregate(const std::vector<RunAnalysis>& runs, const EnsembleOptions& options = {});
 
 }  // namespace gs::analysis

@@ -1,0 +1,1301 @@
+#include "analyzer/results_table.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+#include <xxhash.h>
+
+#include <cerrno>
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include "checkpoints/durable.hpp"
+#include "checkpoints/fault.hpp"
+#include "checkpoints/journal.hpp"
+#include "gs/version.hpp"
+
+namespace fs = std::filesystem;
+
+namespace gs::analysis {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Significant digits, chosen for what each number is read back for. The scalars to 11 digits
+// (at most 5e-11 relative), so that an ensemble computed from the table (means, standard
+// deviations of values a few per cent apart, trend slopes over a few packings) agrees with the
+// one from the runs to ~1e-9 of the quantity; their
+// standard errors to 4 digits (an uncertainty of an uncertainty is not wanted). The curves of
+// the figures (Fig. 3, Figs. 7-8, the loops' convergence) to 4 digits, the loading branch to 5
+// (K_at_stress interpolates it: ~1e-5 relative). A row of the paper's design is then ~5.5 kB,
+// 257 scalar cells and 2 x 101 branch cells being most of it.
+constexpr int kScalarDigits = 11;
+constexpr int kErrorDigits = 4;
+constexpr int kCurveDigits = 4;
+constexpr int kBranchDigits = 5;
+constexpr int kCountDigits = 15;  // contact counts: exact integers (they weight the pooling)
+
+// Every scalar of analyze_run (the sections of summary.json), in the order of the table: the
+// sections in the order the analysis computes them, the names within a section sorted.
+// tests/test_results_table.cpp checks this list against the analysis of a real run (names,
+// units, which have an error, meanings): a scalar added to the analyzer fails that test until
+// it is added here, and make_row refuses a report with a scalar it has no column for.
+struct ScalarColumn {
+  const char* section;
+  const char* name;
+  const char* unit;
+  bool has_error;
+  const char* meaning;
+};
+const ScalarColumn kScalars[] = {
+    {"run", "analysed_cycle", "1", false, "the cycle whose peak and loading branch are analysed (modulus fit, packing, Sec. IV)"},
+    {"run", "first_cycle", "1", false, "first checkpoint's cycle"},
+    {"run", "friction", "1", false, "micro friction mu during cycling"},
+    {"run", "grains", "1", false, "grains N"},
+    {"run", "last_cycle", "1", false, "last checkpoint's cycle"},
+    {"run", "loop_tolerance", "1", false, "the run's own limit-cycle tolerance (loading.loop_tolerance)"},
+    {"run", "max_strain", "1", false, "eps_yy at the peak of each cycle"},
+    {"run", "mean_radius", "m", false, "mean grain radius Rav"},
+    {"run", "normal_stiffness", "Pa", false, "k_n (N/m per m of thickness)"},
+    {"run", "polydispersity", "1", false, "polydispersity delta: radii uniform in Rav [1-delta, 1+delta]"},
+    {"run", "tangential_stiffness", "Pa", false, "k_s (N/m per m of thickness)"},
+    {"hysteresis", "cycles", "1", false, "loading cycles in the run"},
+    {"hysteresis", "last_loop_area", "J/m^3", false, "energy dissipated per unit volume in the last cycle (closed integral of sigma_yy d eps_yy)"},
+    {"hysteresis", "last_loop_distance", "1", false, "RMS sigma_yy difference of the last two loops / peak |sigma_yy| of the last"},
+    {"hysteresis", "last_residual_porosity", "1", false, "porosity at the end of the last unloading"},
+    {"hysteresis", "last_sigma_yy_peak", "Pa", false, "largest sigma_yy of the last loop"},
+    {"hysteresis", "limit_cycle", "1", false, "first cycle from which every loop distance is below the tolerance (NaN: not reached)"},
+    {"hysteresis", "stationary", "1", false, "1 when the run ended on a stationary loop by its own criterion (loading.stationarity), else 0"},
+    {"hysteresis", "stationary_cycle", "1", false, "the cycle at which the run's criterion found the loop stationary (NaN: not reached)"},
+    {"hysteresis", "tolerance", "1", false, "limit-cycle tolerance on the loop distance"},
+    {"modulus", "K0", "Pa^(1-alpha)", true, "prefactor of K = K0 sigma_yy^alpha (sigma_yy in Pa)"},
+    {"modulus", "K_2d_peak", "Pa", true, "true 2D bulk modulus at the peak: tangent of (sigma_xx + sigma_yy)/2 over the same window"},
+    {"modulus", "K_2d_peak_unloading", "Pa", true, "true 2D bulk modulus at the start of unloading (tangent)"},
+    {"modulus", "K_fit_at_peak", "Pa", true, "the fitted power law at the top of the fit window"},
+    {"modulus", "K_peak", "Pa", true, "Eq. (1) K at the peak: tangent slope of (sigma_yy + 2 sigma_xx)/3 over the last strain window of loading"},
+    {"modulus", "K_peak_unloading", "Pa", true, "Eq. (1) K at the peak from the first strain window of unloading (tangent)"},
+    {"modulus", "alpha", "1", true, "exponent of K = K0 sigma_yy^alpha (Eq. 1 K, loading branch, fit window)"},
+    {"modulus", "alpha_2d", "1", true, "exponent of the same fit to the true 2D bulk modulus K_2d"},
+    {"modulus", "cycle", "1", false, "the cycle whose loading branch is fitted and whose peak K is given"},
+    {"modulus", "fit_points", "1", false, "points of the loading branch in the fit window"},
+    {"modulus", "fit_r_squared", "1", false, "coefficient of determination of the log-log fit"},
+    {"modulus", "fit_sigma_max", "Pa", false, "fit window: highest sigma_yy"},
+    {"modulus", "fit_sigma_min", "Pa", false, "fit window: lowest sigma_yy"},
+    {"modulus", "fit_window_high", "1", false, "fit window: highest sigma_yy / peak sigma_yy"},
+    {"modulus", "fit_window_low", "1", false, "fit window: lowest sigma_yy / peak sigma_yy"},
+    {"modulus", "peak_strain_window", "1", false, "strain window of the peak tangent, as a fraction of the maximum strain"},
+    {"modulus", "peak_tangent_points", "1", false, "samples in the peak tangent's window"},
+    {"modulus", "sigma_yy_peak", "Pa", false, "largest sigma_yy of the chosen cycle's loading branch"},
+    {"packing", "Rav", "m", false, "mean grain radius of the run (packing.mean_radius)"},
+    {"packing", "Z", "1", false, "mean coordination 2 C / N, rattlers included, walls excluded"},
+    {"packing", "Z_without_rattlers", "1", false, "mean coordination of the load-bearing grains (rattlers removed iteratively: < 2 contacts incl. walls)"},
+    {"packing", "contacts", "1", false, "grain-grain contacts bearing force (fn > 0)"},
+    {"packing", "cycle", "1", false, "the cycle whose peak is analysed"},
+    {"packing", "grains", "1", false, "grains N"},
+    {"packing", "porosity", "1", false, "void fraction at the peak, overlap lenses removed, box W (y_top - y_bottom), recomputed from /peak"},
+    {"packing", "porosity_sample", "1", false, "the simulator's porosity sample at the peak (/samples)"},
+    {"packing", "rattler_fraction", "1", false, "rattlers / N"},
+    {"packing", "rattlers", "1", false, "grains with < 2 force-bearing contacts, iterated"},
+    {"packing", "wall_contacts", "1", false, "grain-wall contacts"},
+    {"packing", "xi_av", "m", false, "mean interpenetration over grain-grain contacts"},
+    {"packing", "xi_av_over_Rav", "1", false, "mean interpenetration / Rav"},
+    {"packing", "xi_max_over_Rav", "1", false, "largest interpenetration / Rav"},
+    {"network", "contacts", "1", false, "grain-grain contacts at the peak (walls excluded)"},
+    {"network", "fn_length_intercept", "1", true, "intercept c0 of that fit"},
+    {"network", "fn_length_slope", "1", true, "slope c1 of the per-contact fit Fn/<Fn> = c0 + c1 l/2Rav"},
+    {"network", "fn_zero_length", "1", true, "l/2Rav where that line reaches Fn = 0 (1 in the affine regime, Fig. 3)"},
+    {"network", "long_among_strong", "1", false, "fraction of strong contacts that are long"},
+    {"network", "long_fraction", "1", false, "fraction of contacts that are long (l > 2 Rav, Sec. IV.A)"},
+    {"network", "long_load_fraction", "1", false, "fraction of the load sum(Fn) carried by long contacts"},
+    {"network", "mean_fn_long", "1", false, "<Fn> of long contacts / <Fn>"},
+    {"network", "mean_fn_short", "1", false, "<Fn> of short contacts / <Fn>"},
+    {"network", "mean_normal_force", "N/m", false, "<Fn> over the grain-grain contacts at the peak"},
+    {"network", "short_fraction", "1", false, "fraction of contacts that are short (l <= 2 Rav)"},
+    {"network", "short_load_fraction", "1", false, "fraction of the load sum(Fn) carried by short contacts"},
+    {"network", "strong_among_long", "1", false, "fraction of long contacts that are strong"},
+    {"network", "strong_among_short", "1", false, "fraction of short contacts that are strong"},
+    {"network", "strong_fraction", "1", false, "fraction of contacts that are strong (Fn > <Fn>)"},
+    {"network", "strong_load_fraction", "1", false, "fraction of the load sum(Fn) carried by strong contacts"},
+    {"network", "two_rav", "m", false, "2 Rav, the long/short threshold of the branch vector length"},
+    {"network", "weak_load_fraction", "1", false, "fraction of the load sum(Fn) carried by weak contacts (Fn <= <Fn>)"},
+    {"forces", "max_fn_over_mean", "1", false, "largest Fn/<Fn>"},
+    {"forces", "mean_abs_ft_over_fn", "1", false, "<|Ft|>/<Fn>"},
+    {"forces", "tail_beta", "1", true, "beta of the strong-force tail P(Fn/<Fn>) ~ exp(-beta Fn/<Fn>), fit over Fn > <Fn> (bins with >= 5 contacts)"},
+    {"forces", "tail_bins", "1", false, "bins in that tail fit"},
+    {"orientation", "all_a_n", "1", true, "Eq. (2) a_n, normal-force anisotropy, free p (all contacts)"},
+    {"orientation", "all_a_n_p2", "1", true, "Eq. (2) a_n with p_n = 2 held (all contacts)"},
+    {"orientation", "all_a_t", "1", true, "Eq. (3) a_t, tangential-force anisotropy, free p (all contacts)"},
+    {"orientation", "all_a_t_p2", "1", true, "Eq. (3) a_t with p_t = 2 held (Rothenburg-Bathurst) (all contacts)"},
+    {"orientation", "all_bins_fitted", "1", false, "non-empty bins used by the fits (all contacts)"},
+    {"orientation", "all_contacts", "1", false, "contacts in the histogram (all contacts)"},
+    {"orientation", "all_fit_n_converged", "1", false, "Eq. (2) fit converged (1) or not (0), free p (all contacts)"},
+    {"orientation", "all_fit_n_rss", "1", false, "Eq. (2) residual sum of squares, free p (all contacts)"},
+    {"orientation", "all_fit_t_converged", "1", false, "Eq. (3) fit converged (1) or not (0), free p (all contacts)"},
+    {"orientation", "all_fit_t_rss", "1", false, "Eq. (3) residual sum of squares, free p (all contacts)"},
+    {"orientation", "all_m_n", "1", true, "Eq. (2) m_n, free p (all contacts)"},
+    {"orientation", "all_m_n_p2", "1", true, "Eq. (2) m_n with p_n = 2 held (Rothenburg-Bathurst) (all contacts)"},
+    {"orientation", "all_p_n", "1", true, "Eq. (2) p_n, free p (all contacts)"},
+    {"orientation", "all_p_t", "1", true, "Eq. (3) p_t, free p (all contacts)"},
+    {"orientation", "all_phi_n", "deg", true, "Eq. (2) phi_n from the y axis, free p (all contacts)"},
+    {"orientation", "all_phi_n_p2", "deg", true, "Eq. (2) phi_n with p_n = 2 held (all contacts)"},
+    {"orientation", "all_phi_t", "deg", true, "Eq. (3) phi_t from the y axis, free p (all contacts)"},
+    {"orientation", "all_phi_t_p2", "deg", true, "Eq. (3) phi_t with p_t = 2 held (all contacts)"},
+    {"orientation", "bins", "1", false, "bins of phi over 180 deg (phi from the y axis, folded into (-90, 90] deg)"},
+    {"orientation", "long_a_n", "1", true, "Eq. (2) a_n, normal-force anisotropy, free p (long contacts, l > 2 Rav)"},
+    {"orientation", "long_a_n_p2", "1", true, "Eq. (2) a_n with p_n = 2 held (long contacts, l > 2 Rav)"},
+    {"orientation", "long_a_t", "1", true, "Eq. (3) a_t, tangential-force anisotropy, free p (long contacts, l > 2 Rav)"},
+    {"orientation", "long_a_t_p2", "1", true, "Eq. (3) a_t with p_t = 2 held (Rothenburg-Bathurst) (long contacts, l > 2 Rav)"},
+    {"orientation", "long_bins_fitted", "1", false, "non-empty bins used by the fits (long contacts, l > 2 Rav)"},
+    {"orientation", "long_contacts", "1", false, "contacts in the histogram (long contacts, l > 2 Rav)"},
+    {"orientation", "long_fit_n_converged", "1", false, "Eq. (2) fit converged (1) or not (0), free p (long contacts, l > 2 Rav)"},
+    {"orientation", "long_fit_n_rss", "1", false, "Eq. (2) residual sum of squares, free p (long contacts, l > 2 Rav)"},
+    {"orientation", "long_fit_t_converged", "1", false, "Eq. (3) fit converged (1) or not (0), free p (long contacts, l > 2 Rav)"},
+    {"orientation", "long_fit_t_rss", "1", false, "Eq. (3) residual sum of squares, free p (long contacts, l > 2 Rav)"},
+    {"orientation", "long_m_n", "1", true, "Eq. (2) m_n, free p (long contacts, l > 2 Rav)"},
+    {"orientation", "long_m_n_p2", "1", true, "Eq. (2) m_n with p_n = 2 held (Rothenburg-Bathurst) (long contacts, l > 2 Rav)"},
+    {"orientation", "long_p_n", "1", true, "Eq. (2) p_n, free p (long contacts, l > 2 Rav)"},
+    {"orientation", "long_p_t", "1", true, "Eq. (3) p_t, free p (long contacts, l > 2 Rav)"},
+    {"orientation", "long_phi_n", "deg", true, "Eq. (2) phi_n from the y axis, free p (long contacts, l > 2 Rav)"},
+    {"orientation", "long_phi_n_p2", "deg", true, "Eq. (2) phi_n with p_n = 2 held (long contacts, l > 2 Rav)"},
+    {"orientation", "long_phi_t", "deg", true, "Eq. (3) phi_t from the y axis, free p (long contacts, l > 2 Rav)"},
+    {"orientation", "long_phi_t_p2", "deg", true, "Eq. (3) phi_t with p_t = 2 held (long contacts, l > 2 Rav)"},
+    {"orientation", "short_a_n", "1", true, "Eq. (2) a_n, normal-force anisotropy, free p (short contacts, l <= 2 Rav)"},
+    {"orientation", "short_a_n_p2", "1", true, "Eq. (2) a_n with p_n = 2 held (short contacts, l <= 2 Rav)"},
+    {"orientation", "short_a_t", "1", true, "Eq. (3) a_t, tangential-force anisotropy, free p (short contacts, l <= 2 Rav)"},
+    {"orientation", "short_a_t_p2", "1", true, "Eq. (3) a_t with p_t = 2 held (Rothenburg-Bathurst) (short contacts, l <= 2 Rav)"},
+    {"orientation", "short_bins_fitted", "1", false, "non-empty bins used by the fits (short contacts, l <= 2 Rav)"},
+    {"orientation", "short_contacts", "1", false, "contacts in the histogram (short contacts, l <= 2 Rav)"},
+    {"orientation", "short_fit_n_converged", "1", false, "Eq. (2) fit converged (1) or not (0), free p (short contacts, l <= 2 Rav)"},
+    {"orientation", "short_fit_n_rss", "1", false, "Eq. (2) residual sum of squares, free p (short contacts, l <= 2 Rav)"},
+    {"orientation", "short_fit_t_converged", "1", false, "Eq. (3) fit converged (1) or not (0), free p (short contacts, l <= 2 Rav)"},
+    {"orientation", "short_fit_t_rss", "1", false, "Eq. (3) residual sum of squares, free p (short contacts, l <= 2 Rav)"},
+    {"orientation", "short_m_n", "1", true, "Eq. (2) m_n, free p (short contacts, l <= 2 Rav)"},
+    {"orientation", "short_m_n_p2", "1", true, "Eq. (2) m_n with p_n = 2 held (Rothenburg-Bathurst) (short contacts, l <= 2 Rav)"},
+    {"orientation", "short_p_n", "1", true, "Eq. (2) p_n, free p (short contacts, l <= 2 Rav)"},
+    {"orientation", "short_p_t", "1", true, "Eq. (3) p_t, free p (short contacts, l <= 2 Rav)"},
+    {"orientation", "short_phi_n", "deg", true, "Eq. (2) phi_n from the y axis, free p (short contacts, l <= 2 Rav)"},
+    {"orientation", "short_phi_n_p2", "deg", true, "Eq. (2) phi_n with p_n = 2 held (short contacts, l <= 2 Rav)"},
+    {"orientation", "short_phi_t", "deg", true, "Eq. (3) phi_t from the y axis, free p (short contacts, l <= 2 Rav)"},
+    {"orientation", "short_phi_t_p2", "deg", true, "Eq. (3) phi_t with p_t = 2 held (short contacts, l <= 2 Rav)"},
+    {"fabric", "all_a_c", "1", false, "fabric anisotropy a_c = 2 (lambda_1 - lambda_2) of <n n> (all contacts)"},
+    {"fabric", "all_phi_c", "deg", false, "major fabric direction from the y axis (all contacts)"},
+    {"fabric", "all_xx", "1", false, "<n_x n_x> (all contacts)"},
+    {"fabric", "all_xy", "1", false, "<n_x n_y> (all contacts)"},
+    {"fabric", "all_yy", "1", false, "<n_y n_y> (all contacts)"},
+    {"fabric", "long_a_c", "1", false, "fabric anisotropy a_c = 2 (lambda_1 - lambda_2) of <n n> (long contacts)"},
+    {"fabric", "long_phi_c", "deg", false, "major fabric direction from the y axis (long contacts)"},
+    {"fabric", "long_xx", "1", false, "<n_x n_x> (long contacts)"},
+    {"fabric", "long_xy", "1", false, "<n_x n_y> (long contacts)"},
+    {"fabric", "long_yy", "1", false, "<n_y n_y> (long contacts)"},
+    {"fabric", "short_a_c", "1", false, "fabric anisotropy a_c = 2 (lambda_1 - lambda_2) of <n n> (short contacts)"},
+    {"fabric", "short_phi_c", "deg", false, "major fabric direction from the y axis (short contacts)"},
+    {"fabric", "short_xx", "1", false, "<n_x n_x> (short contacts)"},
+    {"fabric", "short_xy", "1", false, "<n_x n_y> (short contacts)"},
+    {"fabric", "short_yy", "1", false, "<n_y n_y> (short contacts)"},
+    {"fabric", "strong_a_c", "1", false, "fabric anisotropy a_c = 2 (lambda_1 - lambda_2) of <n n> (strong contacts (Fn > <Fn>))"},
+    {"fabric", "strong_phi_c", "deg", false, "major fabric direction from the y axis (strong contacts (Fn > <Fn>))"},
+    {"fabric", "strong_xx", "1", false, "<n_x n_x> (strong contacts (Fn > <Fn>))"},
+    {"fabric", "strong_xy", "1", false, "<n_x n_y> (strong contacts (Fn > <Fn>))"},
+    {"fabric", "strong_yy", "1", false, "<n_y n_y> (strong contacts (Fn > <Fn>))"},
+    {"fabric", "weak_a_c", "1", false, "fabric anisotropy a_c = 2 (lambda_1 - lambda_2) of <n n> (weak contacts (Fn <= <Fn>))"},
+    {"fabric", "weak_phi_c", "deg", false, "major fabric direction from the y axis (weak contacts (Fn <= <Fn>))"},
+    {"fabric", "weak_xx", "1", false, "<n_x n_x> (weak contacts (Fn <= <Fn>))"},
+    {"fabric", "weak_xy", "1", false, "<n_x n_y> (weak contacts (Fn <= <Fn>))"},
+    {"fabric", "weak_yy", "1", false, "<n_y n_y> (weak contacts (Fn <= <Fn>))"},
+    {"clusters", "all_clusters", "1", false, "connected clusters of the network (all contacts)"},
+    {"clusters", "all_largest", "1", false, "grains in the largest cluster (all contacts)"},
+    {"clusters", "all_largest_fraction_all", "1", false, "largest cluster / all grains (all contacts)"},
+    {"clusters", "all_largest_fraction_network", "1", false, "largest cluster / grains of the network (all contacts)"},
+    {"clusters", "all_largest_y_extent", "1", false, "height of the largest cluster / box height (all contacts)"},
+    {"clusters", "all_network_grains", "1", false, "grains with at least one contact of the class (all contacts)"},
+    {"clusters", "all_spanning_clusters", "1", false, "clusters touching both walls (all contacts)"},
+    {"clusters", "all_spans_y", "1", false, "1 if the largest cluster touches both walls (spans the sample in y) (all contacts)"},
+    {"clusters", "all_wraps_x", "1", false, "1 if the largest cluster closes a loop around the periodic x direction (all contacts)"},
+    {"clusters", "long_clusters", "1", false, "connected clusters of the network (long contacts, l > 2 Rav)"},
+    {"clusters", "long_largest", "1", false, "grains in the largest cluster (long contacts, l > 2 Rav)"},
+    {"clusters", "long_largest_fraction_all", "1", false, "largest cluster / all grains (long contacts, l > 2 Rav)"},
+    {"clusters", "long_largest_fraction_network", "1", false, "largest cluster / grains of the network (long contacts, l > 2 Rav)"},
+    {"clusters", "long_largest_y_extent", "1", false, "height of the largest cluster / box height (long contacts, l > 2 Rav)"},
+    {"clusters", "long_network_grains", "1", false, "grains with at least one contact of the class (long contacts, l > 2 Rav)"},
+    {"clusters", "long_null_largest_fraction_network", "1", true, "largest cluster / network grains with the class labels shuffled over the contacts (mean of 32 shuffles; error = their std) (long contacts, l > 2 Rav)"},
+    {"clusters", "long_null_spans_y_probability", "1", false, "fraction of those shuffles whose largest cluster spans in y (long contacts, l > 2 Rav)"},
+    {"clusters", "long_spanning_clusters", "1", false, "clusters touching both walls (long contacts, l > 2 Rav)"},
+    {"clusters", "long_spans_y", "1", false, "1 if the largest cluster touches both walls (spans the sample in y) (long contacts, l > 2 Rav)"},
+    {"clusters", "long_wraps_x", "1", false, "1 if the largest cluster closes a loop around the periodic x direction (long contacts, l > 2 Rav)"},
+    {"clusters", "short_clusters", "1", false, "connected clusters of the network (short contacts, l <= 2 Rav)"},
+    {"clusters", "short_largest", "1", false, "grains in the largest cluster (short contacts, l <= 2 Rav)"},
+    {"clusters", "short_largest_fraction_all", "1", false, "largest cluster / all grains (short contacts, l <= 2 Rav)"},
+    {"clusters", "short_largest_fraction_network", "1", false, "largest cluster / grains of the network (short contacts, l <= 2 Rav)"},
+    {"clusters", "short_largest_y_extent", "1", false, "height of the largest cluster / box height (short contacts, l <= 2 Rav)"},
+    {"clusters", "short_network_grains", "1", false, "grains with at least one contact of the class (short contacts, l <= 2 Rav)"},
+    {"clusters", "short_null_largest_fraction_network", "1", true, "largest cluster / network grains with the class labels shuffled over the contacts (mean of 32 shuffles; error = their std) (short contacts, l <= 2 Rav)"},
+    {"clusters", "short_null_spans_y_probability", "1", false, "fraction of those shuffles whose largest cluster spans in y (short contacts, l <= 2 Rav)"},
+    {"clusters", "short_spanning_clusters", "1", false, "clusters touching both walls (short contacts, l <= 2 Rav)"},
+    {"clusters", "short_spans_y", "1", false, "1 if the largest cluster touches both walls (spans the sample in y) (short contacts, l <= 2 Rav)"},
+    {"clusters", "short_wraps_x", "1", false, "1 if the largest cluster closes a loop around the periodic x direction (short contacts, l <= 2 Rav)"},
+    {"clusters", "strong_clusters", "1", false, "connected clusters of the network (strong contacts, Fn > <Fn>)"},
+    {"clusters", "strong_largest", "1", false, "grains in the largest cluster (strong contacts, Fn > <Fn>)"},
+    {"clusters", "strong_largest_fraction_all", "1", false, "largest cluster / all grains (strong contacts, Fn > <Fn>)"},
+    {"clusters", "strong_largest_fraction_network", "1", false, "largest cluster / grains of the network (strong contacts, Fn > <Fn>)"},
+    {"clusters", "strong_largest_y_extent", "1", false, "height of the largest cluster / box height (strong contacts, Fn > <Fn>)"},
+    {"clusters", "strong_network_grains", "1", false, "grains with at least one contact of the class (strong contacts, Fn > <Fn>)"},
+    {"clusters", "strong_null_largest_fraction_network", "1", true, "largest cluster / network grains with the class labels shuffled over the contacts (mean of 32 shuffles; error = their std) (strong contacts, Fn > <Fn>)"},
+    {"clusters", "strong_null_spans_y_probability", "1", false, "fraction of those shuffles whose largest cluster spans in y (strong contacts, Fn > <Fn>)"},
+    {"clusters", "strong_spanning_clusters", "1", false, "clusters touching both walls (strong contacts, Fn > <Fn>)"},
+    {"clusters", "strong_spans_y", "1", false, "1 if the largest cluster touches both walls (spans the sample in y) (strong contacts, Fn > <Fn>)"},
+    {"clusters", "strong_wraps_x", "1", false, "1 if the largest cluster closes a loop around the periodic x direction (strong contacts, Fn > <Fn>)"},
+    {"clusters", "weak_clusters", "1", false, "connected clusters of the network (weak contacts, Fn <= <Fn>)"},
+    {"clusters", "weak_largest", "1", false, "grains in the largest cluster (weak contacts, Fn <= <Fn>)"},
+    {"clusters", "weak_largest_fraction_all", "1", false, "largest cluster / all grains (weak contacts, Fn <= <Fn>)"},
+    {"clusters", "weak_largest_fraction_network", "1", false, "largest cluster / grains of the network (weak contacts, Fn <= <Fn>)"},
+    {"clusters", "weak_largest_y_extent", "1", false, "height of the largest cluster / box height (weak contacts, Fn <= <Fn>)"},
+    {"clusters", "weak_network_grains", "1", false, "grains with at least one contact of the class (weak contacts, Fn <= <Fn>)"},
+    {"clusters", "weak_null_largest_fraction_network", "1", true, "largest cluster / network grains with the class labels shuffled over the contacts (mean of 32 shuffles; error = their std) (weak contacts, Fn <= <Fn>)"},
+    {"clusters", "weak_null_spans_y_probability", "1", false, "fraction of those shuffles whose largest cluster spans in y (weak contacts, Fn <= <Fn>)"},
+    {"clusters", "weak_spanning_clusters", "1", false, "clusters touching both walls (weak contacts, Fn <= <Fn>)"},
+    {"clusters", "weak_spans_y", "1", false, "1 if the largest cluster touches both walls (spans the sample in y) (weak contacts, Fn <= <Fn>)"},
+    {"clusters", "weak_wraps_x", "1", false, "1 if the largest cluster closes a loop around the periodic x direction (weak contacts, Fn <= <Fn>)"},
+};
+
+// ---------------------------------------------------------------------------------------
+// Cells: numbers and CSV.
+
+// The exponent of printf's form shortened ("1.5e+07" -> "1.5e7", "2e-05" -> "2e-5"): the same
+// value to strtod, pandas and Python, three characters fewer on most curve cells.
+std::string short_exponent(const std::string& s) {
+  const auto e = s.find('e');
+  if (e == std::string::npos) return s;
+  std::size_t k = e + 1;
+  const bool negative = s[k] == '-';
+  if (s[k] == '+' || s[k] == '-') ++k;
+  while (k + 1 < s.size() && s[k] == '0') ++k;
+  return s.substr(0, e) + (negative ? "e-" : "e") + s.substr(k);
+}
+
+// `digits` significant digits, the shorter of %g's form and the exponent form without trailing
+// zeros (0.000870708 -> 8.70708e-4). NaN is a missing value: an empty cell.
+std::string number(double v, int digits) {
+  if (std::isnan(v)) return "";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  const std::string g = short_exponent(buf);
+  std::snprintf(buf, sizeof buf, "%.*e", digits - 1, v);
+  std::string e = buf;
+  const auto at = e.find('e');
+  std::string mantissa = e.substr(0, at);
+  if (mantissa.find('.') != std::string::npos) {
+    while (mantissa.back() == '0') mantissa.pop_back();
+    if (mantissa.back() == '.') mantissa.pop_back();
+  }
+  e = short_exponent(mantissa + e.substr(at));
+  return e.size() < g.size() ? e : g;
+}
+
+std::string integer_cell(std::int64_t v) { return std::to_string(v); }
+
+// A number cell: "" is missing (NaN); anything else must parse whole. "nan" is refused: the
+// table writes a missing value as an empty cell, so a "nan" is not this program's.
+bool parse_number(const std::string& s, double& v) {
+  if (s.empty()) {
+    v = kNaN;
+    return true;
+  }
+  if (std::isspace(static_cast<unsigned char>(s.front()))) return false;
+  char* end = nullptr;
+  v = std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size() && !std::isnan(v);
+}
+
+bool parse_integer(const std::string& s, std::int64_t& v) {
+  if (s.empty() || !(std::isdigit(static_cast<unsigned char>(s.front())) || s.front() == '-')) return false;
+  char* end = nullptr;
+  errno = 0;
+  const long long x = std::strtoll(s.c_str(), &end, 10);
+  if (errno || end != s.c_str() + s.size()) return false;
+  v = x;
+  return true;
+}
+
+bool is_digest(const std::string& s) {
+  if (s.size() != 32) return false;
+  for (const char c : s)
+    if (!std::isdigit(static_cast<unsigned char>(c)) && !(c >= 'a' && c <= 'f')) return false;
+  return true;
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (const char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string csv_line(const std::vector<std::string>& fields) {
+  std::string line;
+  for (std::size_t k = 0; k < fields.size(); ++k) {
+    if (k) line += ',';
+    line += csv_field(fields[k]);
+  }
+  return line + "\n";
+}
+
+struct Record {
+  std::vector<std::string> fields;
+  std::size_t line = 0;  // where it starts
+};
+
+// RFC 4180: fields separated by commas, records by newlines (CRLF accepted), quoted fields
+// with doubled quotes inside. Blank lines are not records.
+std::vector<Record> parse_csv(const std::string& text, const std::string& file) {
+  std::vector<Record> out;
+  std::size_t line = 1, i = 0;
+  const auto fail = [&](const std::string& why) { return TableError(file + ":" + std::to_string(line) + ": " + why); };
+  while (i < text.size()) {
+    if (text[i] == '\n' || (text[i] == '\r' && i + 1 < text.size() && text[i + 1] == '\n')) {  // a blank line
+      i += text[i] == '\r' ? 2 : 1;
+      ++line;
+      continue;
+    }
+    Record r;
+    r.line = line;
+    std::string field;
+    for (;;) {
+      if (i < text.size() && text[i] == '"') {
+        ++i;
+        for (;;) {
+          if (i >= text.size()) throw fail("a quoted field is not closed");
+          if (text[i] == '"') {
+            if (i + 1 < text.size() && text[i + 1] == '"') {
+              field += '"';
+              i += 2;
+              continue;
+            }
+            ++i;
+            break;
+          }
+          if (text[i] == '\n') ++line;
+          field += text[i++];
+        }
+        if (i < text.size() && text[i] != ',' && text[i] != '\n' && text[i] != '\r')
+          throw fail("a character after the closing quote of a field");
+      } else {
+        while (i < text.size() && text[i] != ',' && text[i] != '\n' && text[i] != '\r') {
+          if (text[i] == '"') throw fail("a quote inside an unquoted field");
+          field += text[i++];
+        }
+      }
+      r.fields.push_back(std::move(field));
+      field.clear();
+      if (i < text.size() && text[i] == ',') {
+        ++i;
+        continue;
+      }
+      if (i < text.size() && text[i] == '\r') ++i;
+      if (i < text.size() && text[i] == '\n') {
+        ++i;
+        ++line;
+      }
+      break;
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw TableError(file.string() + ": cannot be read");
+  std::ostringstream os;
+  os << in.rdbuf();
+  if (in.bad()) throw TableError(file.string() + ": cannot be read");
+  return os.str();
+}
+
+// ---------------------------------------------------------------------------------------
+// Columns.
+
+// Two digits at least, so that a table's columns sort as they stand (loop_distance.07).
+std::string padded(std::int64_t k, std::int64_t largest) {
+  const std::size_t width = std::max<std::size_t>(2, std::to_string(largest).size());
+  const std::string digits = std::to_string(k);
+  return std::string(width > digits.size() ? width - digits.size() : 0, '0') + digits;
+}
+
+std::string two_decimals(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", v);
+  return buf;
+}
+
+// The phi bins' centres exactly as analyzer/orientation.cpp computes them.
+double phi_centre(int q) {
+  const double width = std::numbers::pi / kPhiBins;
+  return (-std::numbers::pi / 2 + (static_cast<double>(q) + 0.5) * width) * (180.0 / std::numbers::pi);
+}
+
+std::string length_column(const char* what, int b) { return std::string("fn_by_length.") + what + "." + padded(b, kLengthBins - 1); }
+std::string phi_column(const char* cls, const char* what, int q) {
+  return std::string("orientation_") + cls + "." + what + "." + padded(q, kPhiBins - 1);
+}
+std::string cycle_column(const char* what, std::int64_t c, std::int64_t cycles) {
+  return std::string("per_cycle.") + what + "." + padded(c, cycles);
+}
+std::string sample_column(const char* what, std::int64_t k, std::int64_t samples) {
+  return std::string("loading_branch.") + what + "." + padded(k, samples - 1);
+}
+std::string scalar_column(const ScalarColumn& s) { return std::string(s.section) + "." + s.name; }
+
+const std::string kAxisPrefix = "design axis ";
+
+void add_fixed_columns(const TableLayout& layout, std::vector<ColumnInfo>& c) {
+  using K = CellKind;
+  c.push_back({"point", "-", "the point's name, also its run directory DIR/runs/POINT", K::Text});
+  c.push_back({"index", "1", "the point's index in the design (0-based; the Slurm array index)", K::Integer});
+  c.push_back({"seed", "1", "packing.seed of the point (its packing)", K::Integer});
+  for (const AxisColumn& a : layout.axes)
+    c.push_back({a.label, a.unit, kAxisPrefix + a.key + ": the point's value", K::Text});
+  c.push_back({"config_digest", "-", "XXH3-128 of the point's resolved configuration TOML (RUN/run.toml), 32 hex digits",
+               K::Text});
+  c.push_back({"checkpoint", "-", "file name of the run's last checkpoint (RUN/checkpoints/), the one analysed", K::Text});
+  c.push_back({"checkpoint_digest", "-", "the state digest the run's journal records for that checkpoint", K::Text});
+  c.push_back({"cycles", "1", "loading cycles completed (the journal's run_finished)", K::Integer});
+  c.push_back({"finish_reason", "-", "why the run ended: limit_cycle (stationary loop) or max_cycles", K::Text});
+  c.push_back({"stationary", "1", "1 if finish_reason is limit_cycle, else 0", K::Integer});
+  c.push_back({"stationary_cycle", "1", "cycle of the journal's limit_cycle_reached event; empty if none", K::Integer});
+  c.push_back({"steps", "1", "time steps at the last checkpoint", K::Integer});
+  c.push_back({"cpu_seconds", "s",
+               "CPU time of computing the run, all threads: the cpu_seconds of its journal's run_stopped and "
+               "run_finished events summed over the processes that ran it (a run stopped and resumed counts every "
+               "part; a part killed before it journaled its timing does not count); empty when the journal does not "
+               "record it",
+               K::Number});
+  c.push_back({"wall_seconds", "s", "wall time of the same parts (their seconds)", K::Number});
+  c.push_back({"producer", "-", "version of the program that analysed the run and wrote the row", K::Text});
+}
+
+void add_scalar_columns(std::vector<ColumnInfo>& c) {
+  for (const ScalarColumn& s : kScalars) {
+    c.push_back({scalar_column(s), s.unit, s.meaning, CellKind::Number});
+    if (s.has_error)
+      c.push_back({scalar_column(s) + "_error", s.unit, "standard error of " + scalar_column(s), CellKind::Number});
+  }
+}
+
+void add_curve_columns(const TableLayout& layout, std::vector<ColumnInfo>& c) {
+  const auto bin = [](int b) {
+    return "l/2Rav in (" + two_decimals(b * kLengthBinWidth) + ", " + two_decimals((b + 1) * kLengthBinWidth) + "]";
+  };
+  for (int b = 0; b < kLengthBins; ++b)
+    c.push_back({length_column("fn_over_mean", b), "1",
+                 "Fig. 3: <Fn>_l/<Fn> at the analysed peak of the contacts with " + bin(b) +
+                     " (the run's bins of network/fn_by_length placed by their mean l, count-weighted)",
+                 CellKind::Number});
+  for (int b = 0; b < kLengthBins; ++b)
+    c.push_back({length_column("count", b), "1", "Fig. 3: contacts with " + bin(b), CellKind::Number});
+  for (const char* cls : {"long", "short"}) {
+    const std::string who = std::string(cls) == "long" ? "long contacts (l > 2 Rav)" : "short contacts (l <= 2 Rav)";
+    const auto where = [&](int q) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "phi bin %d of %d over (-90, 90] deg from the y axis (centre %g deg)", q, kPhiBins,
+                    std::round(phi_centre(q) * 1e6) / 1e6);
+      return std::string(buf);
+    };
+    for (int q = 0; q < kPhiBins; ++q)
+      c.push_back({phi_column(cls, "fn_over_mean", q), "1", "Fig. 7: <Fn>_phi/<Fn> of the " + who + ", " + where(q),
+                   CellKind::Number});
+    for (int q = 0; q < kPhiBins; ++q)
+      c.push_back({phi_column(cls, "ft_over_mean", q), "1", "Fig. 8: <Ft>_phi/<Fn> of the " + who + ", " + where(q),
+                   CellKind::Number});
+    for (int q = 0; q < kPhiBins; ++q)
+      c.push_back({phi_column(cls, "count", q), "1", "contacts: " + who + ", " + where(q), CellKind::Number});
+  }
+  for (std::int64_t k = 1; k <= layout.cycles; ++k)
+    c.push_back({cycle_column("loop_distance", k, layout.cycles), "1",
+                 "cycle " + std::to_string(k) + ": RMS sigma_yy difference to the previous loop / its peak (hysteresis/cycles)",
+                 CellKind::Number});
+  for (std::int64_t k = 1; k <= layout.cycles; ++k)
+    c.push_back({cycle_column("loop_area", k, layout.cycles), "J/m^3",
+                 "cycle " + std::to_string(k) + ": energy dissipated per unit volume (loop area)", CellKind::Number});
+  for (std::int64_t k = 1; k <= layout.cycles; ++k)
+    c.push_back({cycle_column("sigma_yy_peak", k, layout.cycles), "Pa",
+                 "cycle " + std::to_string(k) + ": largest sigma_yy of the loop", CellKind::Number});
+  for (std::int64_t k = 0; k < layout.branch_samples; ++k)
+    c.push_back({sample_column("sigma_yy", k, layout.branch_samples), "Pa",
+                 "sample " + std::to_string(k) + " of the analysed cycle's loading branch (modulus/curves): sigma_yy",
+                 CellKind::Number});
+  for (std::int64_t k = 0; k < layout.branch_samples; ++k)
+    c.push_back({sample_column("K", k, layout.branch_samples), "Pa",
+                 "sample " + std::to_string(k) + " of the same branch: K by Eq. (1), central difference (K_at_stress "
+                 "interpolates these)",
+                 CellKind::Number});
+}
+
+std::size_t count_prefixed(const std::vector<std::string>& header, const std::string& prefix) {
+  std::size_t n = 0;
+  for (const std::string& h : header)
+    if (h.rfind(prefix, 0) == 0) ++n;
+  return n;
+}
+
+// ---------------------------------------------------------------------------------------
+// Durable writes and the lock.
+
+// FILE.tmp written and fsynced, renamed over FILE, the directory fsynced: a crash leaves the
+// old FILE or the new one (the fault point results.tmp_written is the instant in between).
+void write_durably(const fs::path& file, const std::string& text, bool fault_point) {
+  const fs::path tmp = file.string() + ".tmp";
+  const auto fail = [&](const std::string& what) {
+    const std::string reason = std::strerror(errno);
+    ckpt::remove_temporary(tmp);
+    return std::runtime_error(tmp.string() + ": cannot " + what + ": " + reason);
+  };
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw fail("create");
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int saved = errno;
+      ::close(fd);
+      errno = saved;
+      throw fail("write");
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    const int saved = errno;
+    ::close(fd);
+    errno = saved;
+    throw fail("fsync");
+  }
+  if (::close(fd) != 0) throw fail("close");
+  if (fault_point && ckpt::fault_point("results.tmp_written")) ckpt::die();
+  if (::rename(tmp.c_str(), file.c_str()) != 0) throw fail("rename it over " + file.string());
+  if (ckpt::sync_path(ckpt::directory_of(file), true) != ckpt::SyncStep::Done)
+    throw std::runtime_error(ckpt::directory_of(file).string() + ": cannot fsync the directory after replacing " +
+                             file.string() + ": " + std::strerror(errno));
+}
+
+// An exclusive advisory lock (flock) on FILE.lock for the lifetime of the object. flock, not
+// fcntl: the lock belongs to this open file, so a second lock in the same process (a test,
+// two writers in one program) waits like another process would.
+class TableLock {
+ public:
+  explicit TableLock(const fs::path& file) {
+    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error(file.string() + ": cannot open the lock file: " + std::strerror(errno));
+    while (::flock(fd_, LOCK_EX) != 0) {
+      if (errno == EINTR) continue;
+      const std::string reason = std::strerror(errno);
+      ::close(fd_);
+      throw std::runtime_error(file.string() + ": cannot lock: " + reason);
+    }
+  }
+  ~TableLock() {
+    ::flock(fd_, LOCK_UN);
+    ::close(fd_);
+  }
+  TableLock(const TableLock&) = delete;
+  TableLock& operator=(const TableLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// ---------------------------------------------------------------------------------------
+// Reading a table.
+
+// The layout a header and its sidecar describe: the axes are the columns between seed and
+// config_digest (their keys and units from the sidecar), the cycles and branch samples are
+// counted. Throws TableError when the header is not one table_columns() writes.
+TableLayout infer_layout(const std::vector<std::string>& header, const std::vector<Record>& sidecar,
+                         const fs::path& file, const fs::path& side) {
+  const auto not_ours = [&](std::size_t col, const std::string& expected) {
+    return TableError(file.string() + ":1: column " + std::to_string(col + 1) + " is '" +
+                      (col < header.size() ? header[col] : std::string("(none)")) + "' where this " + kProducer +
+                      " writes '" + expected +
+                      "': the table was written by another version of the analyzer or for another design; write this "
+                      "sweep's rows into another file (--results FILE)");
+  };
+  if (sidecar.empty() || sidecar.front().fields != std::vector<std::string>{"column", "unit", "description"})
+    throw TableError(side.string() + ":1: expected the header column,unit,description (the sidecar of " + file.string() + ")");
+  if (sidecar.size() - 1 != header.size())
+    throw TableError(side.string() + ": describes " + std::to_string(sidecar.size() - 1) + " columns, " + file.string() +
+                     " has " + std::to_string(header.size()) + ": they do not belong together");
+  for (std::size_t k = 0; k < header.size(); ++k)
+    if (sidecar[k + 1].fields.size() != 3 || sidecar[k + 1].fields[0] != header[k])
+      throw TableError(side.string() + ":" + std::to_string(sidecar[k + 1].line) + ": describes column '" +
+                       (sidecar[k + 1].fields.empty() ? std::string() : sidecar[k + 1].fields[0]) + "', column " +
+                       std::to_string(k + 1) + " of " + file.string() + " is '" + header[k] + "'");
+  TableLayout layout;
+  if (header.size() < 3 || header[0] != "point" || header[1] != "index" || header[2] != "seed")
+    throw not_ours(header.empty() || header[0] != "point" ? 0 : header[1] != "index" ? 1 : 2,
+                   header.empty() || header[0] != "point" ? "point" : header[1] != "index" ? "index" : "seed");
+  std::size_t k = 3;
+  for (; k < header.size() && header[k] != "config_digest"; ++k) {
+    const std::string& description = sidecar[k + 1].fields[2];
+    if (description.rfind(kAxisPrefix, 0) != 0) throw not_ours(k, "config_digest");
+    const std::string key = description.substr(kAxisPrefix.size(), description.find(':') - kAxisPrefix.size());
+    layout.axes.push_back({header[k], key, sidecar[k + 1].fields[1]});
+  }
+  layout.cycles = static_cast<std::int64_t>(count_prefixed(header, "per_cycle.loop_distance."));
+  layout.branch_samples = static_cast<std::int64_t>(count_prefixed(header, "loading_branch.K."));
+  const std::vector<ColumnInfo> expected = table_columns(layout);
+  for (std::size_t c = 0; c < std::max(expected.size(), header.size()); ++c) {
+    if (c >= expected.size()) throw not_ours(c, "(no column: the row ends)");
+    if (c >= header.size() || header[c] != expected[c].name) throw not_ours(c, expected[c].name);
+    if (sidecar[c + 1].fields[1] != expected[c].unit)
+      throw TableError(side.string() + ":" + std::to_string(sidecar[c + 1].line) + ": column '" + header[c] +
+                       "' has the unit '" + sidecar[c + 1].fields[1] + "', this " + kProducer + " writes '" +
+                       expected[c].unit + "'");
+  }
+  return layout;
+}
+
+// A row's cells against their columns' kinds, the digests and the stationary flag.
+void check_row(const std::vector<ColumnInfo>& columns, const Record& r, const fs::path& file) {
+  const auto at = [&](const std::string& why) {
+    return TableError(file.string() + ":" + std::to_string(r.line) + ": " + why);
+  };
+  if (r.fields.size() != columns.size())
+    throw at(std::to_string(r.fields.size()) + " fields, the header has " + std::to_string(columns.size()));
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    const std::string& v = r.fields[c];
+    const ColumnInfo& col = columns[c];
+    const auto bad = [&](const std::string& what) {
+      return at("column " + std::to_string(c + 1) + " (" + col.name + "): '" + v + "' is not " + what);
+    };
+    double x = 0;
+    std::int64_t i = 0;
+    if (col.kind == CellKind::Number && !parse_number(v, x)) throw bad("a number (a missing value is an empty field)");
+    if (col.kind == CellKind::Integer && !v.empty() && !parse_integer(v, i)) throw bad("an integer");
+    if (col.name == "point" && v.empty()) throw bad("a point name");
+    if ((col.name == "index" || col.name == "seed" || col.name == "cycles" || col.name == "steps") && (v.empty() || i < 0))
+      throw bad("a non-negative integer");
+    if (col.name == "stationary" && v != "0" && v != "1") throw bad("0 or 1");
+    if ((col.name == "config_digest" || col.name == "checkpoint_digest") && !is_digest(v)) throw bad("32 hex digits");
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// Rows.
+
+const Scalar* find_scalar(const Report& r, const std::string& section, const std::string& name) {
+  const auto a = r.scalars.find(section);
+  if (a == r.scalars.end()) return nullptr;
+  const auto b = a->second.find(name);
+  return b == a->second.end() ? nullptr : &b->second;
+}
+
+const std::vector<double>* find_column(const Report& r, const std::string& table, const std::string& name) {
+  const auto t = r.tables.find(table);
+  if (t == r.tables.end()) return nullptr;
+  for (std::size_t c = 0; c < t->second.names.size(); ++c)
+    if (t->second.names[c] == name) return &t->second.columns[c];
+  return nullptr;
+}
+
+// A value as its cell: TOML strings without their quotes, floating-point numbers in the fewest
+// digits that read back to the same double (toml++ writes 0.3 as 0.29999999999999999),
+// integers and booleans as written.
+std::string axis_cell(const std::string& toml_text) {
+  if (toml_text.size() >= 2 && (toml_text.front() == '"' || toml_text.front() == '\'') && toml_text.back() == toml_text.front())
+    return toml_text.substr(1, toml_text.size() - 2);
+  double v = 0;
+  if (toml_text.find_first_of(".eE") == std::string::npos || !parse_number(toml_text, v) || !std::isfinite(v))
+    return toml_text;
+  for (int digits = 1; digits < 17; ++digits) {
+    const std::string s = number(v, digits);
+    if (std::strtod(s.c_str(), nullptr) == v) return s;
+  }
+  return number(v, 17);
+}
+
+void add_scalar_cells(const Report& a, Row& row) {
+  std::set<std::string> known;
+  for (const ScalarColumn& s : kScalars) known.insert(scalar_column(s));
+  for (const auto& [section, scalars] : a.scalars)
+    for (const auto& [name, s] : scalars)
+      if (!known.count(section + "." + name))
+        throw std::logic_error("the analysis has a scalar " + section + "." + name +
+                               " that the results table has no column for: add it to kScalars in "
+                               "analyzer/results_table.cpp");
+  for (const ScalarColumn& s : kScalars) {
+    const Scalar* v = find_scalar(a, s.section, s.name);
+    row.push_back(v ? number(v->value, kScalarDigits) : "");
+    if (s.has_error) row.push_back(v && v->error >= 0 ? number(v->error, kErrorDigits) : "");
+  }
+}
+
+// Fig. 3 on the ensemble's common bins, exactly as aggregate() places a run's own bins (by
+// their mean length, right-closed), so that the pooled values come out the same.
+void add_length_cells(const Report& a, Row& row) {
+  std::vector<double> sum(kLengthBins, 0.0), count(kLengthBins, 0.0);
+  const auto* l = find_column(a, "network/fn_by_length", "mean_l_over_2rav");
+  const auto* f = find_column(a, "network/fn_by_length", "fn_over_mean");
+  const auto* c = find_column(a, "network/fn_by_length", "count");
+  if (l && f && c)
+    for (std::size_t i = 0; i < l->size(); ++i) {
+      if (!((*c)[i] > 0) || !std::isfinite((*l)[i])) continue;
+      const long b = static_cast<long>(std::ceil((*l)[i] / kLengthBinWidth - 1e-9)) - 1;
+      if (b < 0 || b >= kLengthBins)
+        throw TableError("network/fn_by_length: a bin at l/2Rav = " + number((*l)[i], 6) +
+                         " lies outside the table's bins (0, " + two_decimals(kLengthBins * kLengthBinWidth) + "]");
+      sum[static_cast<std::size_t>(b)] += (*f)[i] * (*c)[i];
+      count[static_cast<std::size_t>(b)] += (*c)[i];
+    }
+  for (int b = 0; b < kLengthBins; ++b) row.push_back(count[b] > 0 ? number(sum[b] / count[b], kCurveDigits) : "");
+  for (int b = 0; b < kLengthBins; ++b) row.push_back(count[b] > 0 ? number(count[b], kCountDigits) : "");
+}
+
+void add_orientation_cells(const Report& a, Row& row) {
+  for (const char* cls : {"long", "short"}) {
+    const std::string table = std::string("orientation/") + cls;
+    const auto* fn = find_column(a, table, "fn_over_mean");
+    const auto* ft = find_column(a, table, "ft_over_mean");
+    const auto* c = find_column(a, table, "count");
+    const bool present = fn && ft && c;
+    if (present && (fn->size() != kPhiBins || ft->size() != kPhiBins || c->size() != kPhiBins))
+      throw std::logic_error(table + " has " + std::to_string(c->size()) + " bins, the results table " +
+                             std::to_string(kPhiBins));
+    for (const auto* col : {fn, ft, c})
+      for (int q = 0; q < kPhiBins; ++q)
+        row.push_back(present ? number((*col)[static_cast<std::size_t>(q)], col == c ? kCountDigits : kCurveDigits) : "");
+  }
+}
+
+void add_cycle_cells(const TableLayout& layout, const Report& a, Row& row) {
+  const std::size_t n = static_cast<std::size_t>(layout.cycles);
+  std::vector<double> distance(n, kNaN), area(n, kNaN), peak(n, kNaN);
+  const auto* cyc = find_column(a, "hysteresis/cycles", "cycle");
+  const auto* d = find_column(a, "hysteresis/cycles", "loop_distance");
+  const auto* ar = find_column(a, "hysteresis/cycles", "loop_area");
+  const auto* p = find_column(a, "hysteresis/cycles", "sigma_yy_peak");
+  if (cyc && d && ar && p)
+    for (std::size_t i = 0; i < cyc->size(); ++i) {
+      const double c = (*cyc)[i];
+      if (!(c >= 1 && c <= static_cast<double>(layout.cycles)))
+        throw TableError("hysteresis/cycles: cycle " + number(c, 6) + " is beyond the table's " +
+                         std::to_string(layout.cycles) + " cycles (the design's largest loading.max_cycles)");
+      const auto k = static_cast<std::size_t>(c) - 1;
+      distance[k] = (*d)[i], area[k] = (*ar)[i], peak[k] = (*p)[i];
+    }
+  for (const auto* v : {&distance, &area, &peak})
+    for (const double x : *v) row.push_back(number(x, kCurveDigits));
+}
+
+void add_branch_cells(const TableLayout& layout, const Report& a, Row& row) {
+  const auto* cyc = find_column(a, "modulus/curves", "cycle");
+  const auto* br = find_column(a, "modulus/curves", "branch");
+  const auto* sig = find_column(a, "modulus/curves", "sigma_yy");
+  const auto* k = find_column(a, "modulus/curves", "K");
+  const Scalar* analysed = find_scalar(a, "modulus", "cycle");
+  std::vector<double> s, K;
+  if (cyc && br && sig && k && analysed)
+    for (std::size_t i = 0; i < cyc->size(); ++i)
+      if ((*cyc)[i] == analysed->value && (*br)[i] == 1) s.push_back((*sig)[i]), K.push_back((*k)[i]);
+  if (s.size() > static_cast<std::size_t>(layout.branch_samples))
+    throw TableError("modulus/curves: the analysed loading branch has " + std::to_string(s.size()) +
+                     " samples, the table " + std::to_string(layout.branch_samples) +
+                     " (the design's largest loading.samples_per_branch + 1)");
+  s.resize(static_cast<std::size_t>(layout.branch_samples), kNaN);
+  K.resize(s.size(), kNaN);
+  for (const double x : s) row.push_back(number(x, kBranchDigits));
+  for (const double x : K) row.push_back(number(x, kBranchDigits));
+}
+
+// ---------------------------------------------------------------------------------------
+// The manifest: a small JSON reader (objects, arrays, strings, numbers, literals), enough for
+// DIR/sweep.json.
+
+struct Json {
+  enum class Type { Null, Boolean, Number, String, Array, Object } type = Type::Null;
+  double number = 0;
+  bool boolean = false;
+  std::string string;
+  std::vector<Json> array;
+  std::vector<std::pair<std::string, Json>> object;
+  const Json* get(const std::string& key) const {
+    for (const auto& [k, v] : object)
+      if (k == key) return &v;
+    return nullptr;
+  }
+};
+
+class JsonReader {
+ public:
+  JsonReader(const std::string& text, std::string file) : s_(text), file_(std::move(file)) {}
+  Json document() {
+    Json v = value();
+    space();
+    if (i_ != s_.size()) throw fail("text after the JSON document");
+    return v;
+  }
+
+ private:
+  TableError fail(const std::string& why) const {
+    std::size_t line = 1;
+    for (std::size_t k = 0; k < i_ && k < s_.size(); ++k) line += s_[k] == '\n';
+    return TableError(file_ + ":" + std::to_string(line) + ": JSON: " + why);
+  }
+  void space() {
+    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
+  }
+  bool eat(char c) {
+    space();
+    if (i_ < s_.size() && s_[i_] == c) return ++i_, true;
+    return false;
+  }
+  void expect(char c) {
+    if (!eat(c)) throw fail(std::string("expected '") + c + "'");
+  }
+  std::string string() {
+    expect('"');
+    std::string out;
+    while (i_ < s_.size() && s_[i_] != '"') {
+      char c = s_[i_++];
+      if (c != '\\') {
+        out += c;
+        continue;
+      }
+      if (i_ >= s_.size()) break;
+      c = s_[i_++];
+      switch (c) {
+        case 'n': out += '\n'; break;
+        case 't': out += '\t'; break;
+        case 'r': out += '\r'; break;
+        case 'b': out += '\b'; break;
+        case 'f': out += '\f'; break;
+        case 'u': {
+          if (i_ + 4 > s_.size()) throw fail("a cut \\u escape");
+          const unsigned code = static_cast<unsigned>(std::stoul(s_.substr(i_, 4), nullptr, 16));
+          i_ += 4;
+          if (code < 0x80) out += static_cast<char>(code);
+          else if (code < 0x800) out += static_cast<char>(0xC0 | (code >> 6)), out += static_cast<char>(0x80 | (code & 0x3F));
+          else out += static_cast<char>(0xE0 | (code >> 12)), out += static_cast<char>(0x80 | ((code >> 6) & 0x3F)),
+               out += static_cast<char>(0x80 | (code & 0x3F));
+          break;
+        }
+        default: out += c;  // \" \\ \/
+      }
+    }
+    if (i_ >= s_.size()) throw fail("a string is not closed");
+    ++i_;
+    return out;
+  }
+  Json value() {
+    space();
+    if (i_ >= s_.size()) throw fail("unexpected end");
+    Json v;
+    const char c = s_[i_];
+    if (c == '{') {
+      ++i_;
+      v.type = Json::Type::Object;
+      if (eat('}')) return v;
+      do {
+        std::string key = string();
+        expect(':');
+        v.object.emplace_back(std::move(key), value());
+      } while (eat(','));
+      expect('}');
+    } else if (c == '[') {
+      ++i_;
+      v.type = Json::Type::Array;
+      if (eat(']')) return v;
+      do v.array.push_back(value());
+      while (eat(','));
+      expect(']');
+    } else if (c == '"') {
+      v.type = Json::Type::String;
+      v.string = string();
+    } else if (s_.compare(i_, 4, "true") == 0 || s_.compare(i_, 5, "false") == 0) {
+      v.type = Json::Type::Boolean;
+      v.boolean = s_[i_] == 't';
+      i_ += v.boolean ? 4 : 5;
+    } else if (s_.compare(i_, 4, "null") == 0) {
+      i_ += 4;
+    } else {
+      char* end = nullptr;
+      v.type = Json::Type::Number;
+      v.number = std::strtod(s_.c_str() + i_, &end);
+      if (end == s_.c_str() + i_) throw fail("unexpected character '" + std::string(1, c) + "'");
+      i_ = static_cast<std::size_t>(end - s_.c_str());
+    }
+    return v;
+  }
+  const std::string& s_;
+  std::string file_;
+  std::size_t i_ = 0;
+};
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+
+std::vector<ColumnInfo> table_columns(const TableLayout& layout) {
+  std::vector<ColumnInfo> c;
+  add_fixed_columns(layout, c);
+  add_scalar_columns(c);
+  add_curve_columns(layout, c);
+  return c;
+}
+
+std::string sidecar_text(const TableLayout& layout) {
+  std::string text = csv_line({"column", "unit", "description"});
+  for (const ColumnInfo& c : table_columns(layout)) text += csv_line({c.name, c.unit, c.description});
+  return text;
+}
+
+fs::path sidecar_path(const fs::path& table) {
+  return table.parent_path() / (table.stem().string() + "-columns" + table.extension().string());
+}
+fs::path lock_path(const fs::path& table) { return table.string() + ".lock"; }
+
+std::string config_digest(const std::string& config_toml) {
+  const XXH128_hash_t h = XXH3_128bits(config_toml.data(), config_toml.size());
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%016" PRIx64 "%016" PRIx64, static_cast<std::uint64_t>(h.high64),
+                static_cast<std::uint64_t>(h.low64));
+  return buf;
+}
+
+void read_run_facts(const fs::path& run_dir, RunFacts& f) {
+  const fs::path journal = run_dir / "journal.jsonl";
+  if (!fs::exists(journal)) throw TableError(journal.string() + ": no journal: not a finished run");
+  const ckpt::JournalRead j = ckpt::read_journal(journal);
+  const auto text = [](const ckpt::Event& e, const char* key) -> std::string {
+    const auto* v = e.find(key);
+    return v && std::holds_alternative<std::string>(*v) ? std::get<std::string>(*v) : std::string();
+  };
+  const auto integer = [](const ckpt::Event& e, const char* key) -> std::optional<std::int64_t> {
+    const auto* v = e.find(key);
+    if (v && std::holds_alternative<std::int64_t>(*v)) return std::get<std::int64_t>(*v);
+    return std::nullopt;
+  };
+  const auto real = [](const ckpt::Event& e, const char* key) -> std::optional<double> {
+    const auto* v = e.find(key);
+    if (v && std::holds_alternative<double>(*v)) return std::get<double>(*v);
+    if (v && std::holds_alternative<std::int64_t>(*v)) return static_cast<double>(std::get<std::int64_t>(*v));
+    return std::nullopt;
+  };
+  const ckpt::Event* finished = nullptr;
+  f.stationary_cycle.reset();
+  // Each process that ran the run journals its loop's timing when it stops or finishes.
+  double cpu = 0, wall = 0;
+  for (const ckpt::Event& e : j.events) {
+    if (e.type == "run_finished") finished = &e;
+    if (e.type == "limit_cycle_reached") f.stationary_cycle = integer(e, "cycle");
+    if (e.type == "run_stopped" || e.type == "run_finished") cpu += real(e, "cpu_seconds").value_or(0), wall += real(e, "seconds").value_or(0);
+  }
+  if (!finished) throw TableError(journal.string() + ": no run_finished event: the run is not finished");
+  f.finish_reason = text(*finished, "reason");
+  f.cycles = integer(*finished, "cycles").value_or(0);
+  f.steps = integer(*finished, "step").value_or(0);
+  f.checkpoint = fs::path(text(*finished, "checkpoint")).filename().string();
+  f.cpu_seconds.reset();
+  f.wall_seconds.reset();
+  if (real(*finished, "cpu_seconds")) f.cpu_seconds = cpu, f.wall_seconds = wall;
+  f.checkpoint_digest.clear();
+  // The digest journaled with the checkpoint's own event (cycle_completed, or checkpoint_adopted
+  // when a crash lost that event and the resume adopted the file).
+  for (const ckpt::Event& e : j.events)
+    if (fs::path(text(e, "checkpoint")).filename() == f.checkpoint && !text(e, "digest").empty())
+      f.checkpoint_digest = text(e, "digest");
+  if (f.checkpoint.empty() || f.checkpoint_digest.empty())
+    throw TableError(journal.string() + ": the journal records no digest for the final checkpoint '" + f.checkpoint + "'");
+}
+
+Row make_row(const TableLayout& layout, const RunFacts& f, const Report& a) {
+  if (f.axis_values.size() != layout.axes.size())
+    throw std::logic_error("make_row: " + std::to_string(f.axis_values.size()) + " axis values for " +
+                           std::to_string(layout.axes.size()) + " axes");
+  Row row = {f.point, integer_cell(f.index), std::to_string(f.seed)};
+  for (const std::string& v : f.axis_values) row.push_back(axis_cell(v));
+  row.push_back(f.config_digest);
+  row.push_back(f.checkpoint);
+  row.push_back(f.checkpoint_digest);
+  row.push_back(integer_cell(f.cycles));
+  row.push_back(f.finish_reason);
+  row.push_back(f.finish_reason == "limit_cycle" ? "1" : "0");
+  row.push_back(f.stationary_cycle ? integer_cell(*f.stationary_cycle) : "");
+  row.push_back(integer_cell(f.steps));
+  row.push_back(f.cpu_seconds ? number(*f.cpu_seconds, 6) : "");
+  row.push_back(f.wall_seconds ? number(*f.wall_seconds, 6) : "");
+  row.push_back(f.producer);
+  add_scalar_cells(a, row);
+  add_length_cells(a, row);
+  add_orientation_cells(a, row);
+  add_cycle_cells(layout, a, row);
+  add_branch_cells(layout, a, row);
+  return row;
+}
+
+Row finished_run_row(const TableLayout& layout, const fs::path& run_dir, RunFacts f, const RunData& run,
+                     const Report& a) {
+  read_run_facts(run_dir, f);
+  const fs::path journal = run_dir / "journal.jsonl";
+  if (run.cycles.empty() || run.cycles.back().file.filename() != f.checkpoint)
+    throw TableError(journal.string() + ": run_finished names checkpoint " + f.checkpoint + ", the newest on disk is " +
+                     (run.cycles.empty() ? std::string("none") : run.cycles.back().file.filename().string()));
+  // The analysed checkpoint's verified digest is the second word of the analysis' cache key
+  // ("checkpoints/cycle-0012.h5 DIGEST | ...", analysis_cache_key).
+  std::string verified;
+  if (const auto texts = a.texts.find("run"); texts != a.texts.end())
+    if (const auto key = texts->second.find("cache_key"); key != texts->second.end())
+      verified = key->second.substr(key->second.find(' ') + 1, 32);
+  if (verified != f.checkpoint_digest)
+    throw TableError((run_dir / "checkpoints" / f.checkpoint).string() + ": the analysis read state digest '" + verified +
+                     "', the journal recorded " + f.checkpoint_digest);
+  return make_row(layout, f, a);
+}
+
+std::optional<std::size_t> ResultsTable::find(const std::string& point) const {
+  const auto p = column_index.find("point");
+  if (p == column_index.end()) return std::nullopt;
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    if (rows[r][p->second] == point) return r;
+  return std::nullopt;
+}
+
+const std::string& ResultsTable::cell(std::size_t r, const std::string& column) const {
+  static const std::string kEmpty;
+  const auto c = column_index.find(column);
+  return c == column_index.end() ? kEmpty : rows[r][c->second];
+}
+
+namespace {
+
+ResultsTable read_table_text(const fs::path& file, std::string* raw) {
+  ResultsTable t;
+  t.file = file;
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return t;
+  const std::string text = read_text(file);
+  if (raw) *raw = text;
+  const std::vector<Record> records = parse_csv(text, file.string());
+  if (records.empty()) throw TableError(file.string() + ":1: empty: expected a header line (point,index,seed,...)");
+  t.header = records.front().fields;
+  const fs::path side = sidecar_path(file);
+  if (!fs::exists(side, ec))
+    throw TableError(side.string() + ": missing: the table " + file.string() +
+                     " is read with its units sidecar (keep the two files together)");
+  t.layout = infer_layout(t.header, parse_csv(read_text(side), side.string()), file, side);
+  for (std::size_t c = 0; c < t.header.size(); ++c) t.column_index[t.header[c]] = c;
+  const std::vector<ColumnInfo> columns = table_columns(t.layout);
+  std::map<std::string, std::size_t> seen;
+  for (std::size_t k = 1; k < records.size(); ++k) {
+    check_row(columns, records[k], file);
+    const std::string& point = records[k].fields[0];
+    if (const auto it = seen.find(point); it != seen.end())
+      throw TableError(file.string() + ":" + std::to_string(records[k].line) + ": point " + point +
+                       " is already on line " + std::to_string(it->second));
+    seen[point] = records[k].line;
+    t.rows.push_back(records[k].fields);
+    t.lines.push_back(records[k].line);
+  }
+  return t;
+}
+
+}  // namespace
+
+ResultsTable read_table(const fs::path& file) { return read_table_text(file, nullptr); }
+
+void check_layout(const ResultsTable& t, const TableLayout& layout) {
+  if (t.header.empty() || t.layout == layout) return;
+  const std::vector<ColumnInfo> expected = table_columns(layout);
+  std::size_t c = 0;
+  while (c < expected.size() && c < t.header.size() && expected[c].name == t.header[c]) ++c;
+  std::string what;
+  if (c < expected.size() && c < t.header.size())
+    what = "column " + std::to_string(c + 1) + " is '" + t.header[c] + "' where this sweep's table has '" + expected[c].name + "'";
+  else if (c < expected.size() || c < t.header.size())
+    what = "it has " + std::to_string(t.header.size()) + " columns, this sweep's table " + std::to_string(expected.size());
+  else
+    what = "its design axes differ in key or unit (see " + sidecar_path(t.file).string() + ")";
+  throw TableError(t.file.string() + ":1: the table's header is not this sweep's: " + what +
+                   " (another design, e.g. other axes or max_cycles); write this sweep's rows into another file "
+                   "(--results FILE)");
+}
+
+Appended append_row(const fs::path& file, const TableLayout& layout, const Row& row) {
+  const std::vector<ColumnInfo> columns = table_columns(layout);
+  if (row.size() != columns.size())
+    throw std::logic_error("append_row: a row of " + std::to_string(row.size()) + " cells for " +
+                           std::to_string(columns.size()) + " columns");
+  std::error_code ec;
+  fs::create_directories(ckpt::directory_of(file), ec);
+  const TableLock lock(lock_path(file));
+  std::string raw;
+  const ResultsTable t = read_table_text(file, &raw);
+  check_layout(t, layout);
+  std::size_t digest_col = 0;
+  while (columns[digest_col].name != "config_digest") ++digest_col;
+  if (const auto r = t.find(row[0])) {
+    if (t.rows[*r][digest_col] == row[digest_col]) return Appended::AlreadyPresent;
+    throw TableError(file.string() + ":" + std::to_string(t.lines[*r]) + ": point " + row[0] + " is recorded with config_digest " +
+                     t.rows[*r][digest_col] + ", this run's configuration has " + row[digest_col] +
+                     ": the table holds a run of another configuration under this name; write into another file "
+                     "(--results FILE)");
+  }
+  if (t.header.empty()) {
+    // A new table: its sidecar first, so that no table is ever without it.
+    write_durably(sidecar_path(file), sidecar_text(layout), false);
+    std::vector<std::string> names;
+    for (const ColumnInfo& c : columns) names.push_back(c.name);
+    raw = csv_line(names);
+  }
+  if (!raw.empty() && raw.back() != '\n') raw += '\n';
+  write_durably(file, raw + csv_line(row), true);
+  return Appended::Added;
+}
+
+RunAnalysis report_from_row(const ResultsTable& t, std::size_t r) {
+  const auto fail = [&](const std::string& why) {
+    return TableError(t.file.string() + ":" + std::to_string(t.lines.at(r)) + ": " + why);
+  };
+  const auto value = [&](const std::string& column) {
+    const auto c = t.column_index.find(column);
+    if (c == t.column_index.end()) throw fail("no column " + column);
+    double v = kNaN;
+    if (!parse_number(t.rows[r][c->second], v)) throw fail("column " + column + ": not a number");
+    return v;
+  };
+  RunAnalysis ra;
+  ra.name = t.cell(r, "point");
+  ra.stationary = t.cell(r, "stationary") == "1";
+  Report& rep = ra.report;
+  for (const ScalarColumn& s : kScalars) {
+    const double err = s.has_error ? value(scalar_column(s) + "_error") : -1;
+    rep.scalar(s.section, s.name, value(scalar_column(s)), s.unit, s.meaning, std::isfinite(err) ? err : -1);
+  }
+  rep.text("run", "point", ra.name);
+  rep.text("run", "config_digest", t.cell(r, "config_digest"));
+  rep.text("run", "analysed_checkpoint", "checkpoints/" + t.cell(r, "checkpoint"));
+  rep.text("run", "checkpoint_digest", t.cell(r, "checkpoint_digest"));
+  rep.text("run", "producer", t.cell(r, "producer"));
+  {
+    Table f;
+    std::vector<double> centre, fn, count;
+    for (int b = 0; b < kLengthBins; ++b) {
+      const double c = value(length_column("count", b));
+      if (!(c > 0)) continue;
+      centre.push_back((b + 0.5) * kLengthBinWidth);
+      fn.push_back(value(length_column("fn_over_mean", b)));
+      count.push_back(c);
+    }
+    f.add("l_over_2rav", "1", centre);
+    f.add("mean_l_over_2rav", "1", centre);
+    f.add("fn_over_mean", "1", fn);
+    f.add("count", "1", count);
+    rep.tables["network/fn_by_length"] = std::move(f);
+  }
+  for (const char* cls : {"long", "short"}) {
+    Table o;
+    std::vector<double> phi, fn, ft, count;
+    bool present = false;
+    for (int q = 0; q < kPhiBins; ++q) {
+      phi.push_back(phi_centre(q));
+      fn.push_back(value(phi_column(cls, "fn_over_mean", q)));
+      ft.push_back(value(phi_column(cls, "ft_over_mean", q)));
+      count.push_back(value(phi_column(cls, "count", q)));
+      present = present || !std::isnan(count.back());
+    }
+    if (!present) continue;
+    o.add("phi_deg", "deg", phi);
+    o.add("fn_over_mean", "1", fn);
+    o.add("ft_over_mean", "1", ft);
+    o.add("count", "1", count);
+    rep.tables[std::string("orientation/") + cls] = std::move(o);
+  }
+  {
+    Table h;
+    std::vector<double> cycle, distance, area, peak;
+    for (std::int64_t k = 1; k <= t.layout.cycles; ++k) {
+      const double d = value(cycle_column("loop_distance", k, t.layout.cycles));
+      const double a = value(cycle_column("loop_area", k, t.layout.cycles));
+      const double p = value(cycle_column("sigma_yy_peak", k, t.layout.cycles));
+      if (std::isnan(d) && std::isnan(a) && std::isnan(p)) continue;
+      cycle.push_back(static_cast<double>(k));
+      distance.push_back(d), area.push_back(a), peak.push_back(p);
+    }
+    h.add("cycle", "1", cycle);
+    h.add("loop_area", "J/m^3", area);
+    h.add("sigma_yy_peak", "Pa", peak);
+    h.add("loop_distance", "1", distance);
+    rep.tables["hysteresis/cycles"] = std::move(h);
+  }
+  {
+    Table m;
+    std::vector<double> cycle, branch, sigma, K;
+    const double analysed = value("modulus.cycle");
+    for (std::int64_t k = 0; k < t.layout.branch_samples; ++k) {
+      const double s = value(sample_column("sigma_yy", k, t.layout.branch_samples));
+      const double kk = value(sample_column("K", k, t.layout.branch_samples));
+      if (std::isnan(s) && std::isnan(kk)) continue;
+      cycle.push_back(analysed), branch.push_back(1), sigma.push_back(s), K.push_back(kk);
+    }
+    m.add("cycle", "1", cycle);
+    m.add("branch", "1", branch);
+    m.add("sigma_yy", "Pa", sigma);
+    m.add("K", "Pa", K);
+    rep.tables["modulus/curves"] = std::move(m);
+  }
+  return ra;
+}
+
+std::vector<RunAnalysis> analyses_from_table(const ResultsTable& t) {
+  std::vector<RunAnalysis> out;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) out.push_back(report_from_row(t, r));
+  return out;
+}
+
+SweepManifest read_manifest(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec))
+    throw TableError(file.string() + ": no sweep manifest (granular-sweep writes DIR/sweep.json before its first run)");
+  const Json doc = JsonReader(read_text(file), file.string()).document();
+  const auto need = [&](const Json* v, Json::Type type, const std::string& what) -> const Json& {
+    if (!v || v->type != type) throw TableError(file.string() + ": " + what + " is missing or of the wrong type");
+    return *v;
+  };
+  SweepManifest m;
+  std::vector<std::string> axis_keys;
+  if (const Json* layout = doc.get("results_layout")) {
+    TableLayout l;
+    for (const Json& a : need(layout->get("axes"), Json::Type::Array, "results_layout.axes").array)
+      l.axes.push_back({need(a.get("label"), Json::Type::String, "results_layout.axes[].label").string,
+                        need(a.get("key"), Json::Type::String, "results_layout.axes[].key").string,
+                        need(a.get("unit"), Json::Type::String, "results_layout.axes[].unit").string});
+    l.cycles = static_cast<std::int64_t>(need(layout->get("cycles"), Json::Type::Number, "results_layout.cycles").number);
+    l.branch_samples = static_cast<std::int64_t>(
+        need(layout->get("branch_samples"), Json::Type::Number, "results_layout.branch_samples").number);
+    for (const AxisColumn& a : l.axes) axis_keys.push_back(a.key);
+    m.layout = l;
+  } else {
+    for (const Json& a : need(doc.get("axes"), Json::Type::Array, "axes").array)
+      axis_keys.push_back(need(a.get("key"), Json::Type::String, "axes[].key").string);
+  }
+  for (const Json& p : need(doc.get("points"), Json::Type::Array, "points").array) {
+    ManifestPoint mp;
+    mp.index = static_cast<std::int64_t>(need(p.get("index"), Json::Type::Number, "points[].index").number);
+    mp.seed = static_cast<std::uint64_t>(need(p.get("seed"), Json::Type::Number, "points[].seed").number);
+    mp.run_id = need(p.get("run_id"), Json::Type::String, "points[].run_id").string;
+    const Json& values = need(p.get("values"), Json::Type::Object, "points[].values");
+    for (const std::string& key : axis_keys)
+      mp.values.push_back(need(values.get(key), Json::Type::String, "points[].values." + key).string);
+    m.points[need(p.get("name"), Json::Type::String, "points[].name").string] = std::move(mp);
+  }
+  return m;
+}
+
+}  // namespace gs::analysis

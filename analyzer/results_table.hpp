@@ -1,0 +1,174 @@
+#pragma once
+// The results table of a sweep (docs/SWEEP.md "The results table"): one CSV row per finished
+// run, with the run's facts from its journal, every scalar of its analysis (analyze_run, the
+// numbers of its summary.json) and the per-run curves the ensemble needs on fixed columns, so
+// that the ensemble (aggregate()) can be computed from the table alone, without the run
+// directories. A sidecar FILE-columns.csv (column,unit,description) gives each column's unit
+// and meaning. Rows are appended under an exclusive lock on FILE.lock and land atomically
+// (FILE.tmp, fsync, rename, fsync of the directory), so concurrent writers (Slurm tasks, MPI
+// workers) serialise and a crash leaves the old table or the new one.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "analyzer/ensemble.hpp"
+#include "analyzer/report.hpp"
+#include "analyzer/run_data.hpp"
+
+namespace gs::analysis {
+
+// A table this binary cannot use (another layout, a malformed row, a point recorded with
+// another configuration): the message names the file and the line. Exit code 2.
+class TableError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// One design axis: its column is named by the label (delta, mu, or the key's last part).
+struct AxisColumn {
+  std::string label;  // "delta"
+  std::string key;    // "packing.polydispersity"
+  std::string unit;   // the configuration key's unit ("1", "Pa", "-" for text)
+  bool operator==(const AxisColumn&) const = default;
+};
+
+// The design-dependent part of the header; the rest is fixed by this binary.
+struct TableLayout {
+  std::vector<AxisColumn> axes;    // in the design's axis order
+  std::int64_t cycles = 0;         // per_cycle.*.1..C: the design's largest loading.max_cycles
+  std::int64_t branch_samples = 0; // loading_branch.*.0..S-1: the largest samples_per_branch + 1
+  bool operator==(const TableLayout&) const = default;
+};
+
+// Fig. 3's common bins of l/2Rav: (b w, (b+1) w] for b = 0..kLengthBins-1, w = the ensemble's
+// default bin (EnsembleOptions::length_bin). They cover l <= 2 Rav (1 + delta) for every
+// delta < 1 (packing.polydispersity's range).
+inline constexpr int kLengthBins = 40;
+inline constexpr double kLengthBinWidth = 0.05;
+// Figs. 7-8: the orientation histograms' bins over (-90, 90] deg (analyze_run's default).
+inline constexpr int kPhiBins = 18;
+
+// What a column's cells hold; read_table refuses a cell that is not of its column's kind.
+enum class CellKind { Text, Integer, Number };
+
+struct ColumnInfo {
+  std::string name, unit, description;
+  CellKind kind = CellKind::Number;
+};
+
+// Every column this binary writes for `layout`, in order: identity and run facts, one per
+// axis, the analysis scalars (section.name, section.name_error), the curves.
+std::vector<ColumnInfo> table_columns(const TableLayout& layout);
+
+// The sidecar's text: "column,unit,description" and one line per column.
+std::string sidecar_text(const TableLayout& layout);
+
+// results.csv -> results-columns.csv (same directory); FILE.lock; FILE.tmp.
+std::filesystem::path sidecar_path(const std::filesystem::path& table);
+std::filesystem::path lock_path(const std::filesystem::path& table);
+
+// XXH3-128 of a resolved configuration's TOML text (gs::to_toml; RUN/run.toml), 32 hex digits.
+std::string config_digest(const std::string& config_toml);
+
+// What the row says about the run beside its analysis.
+struct RunFacts {
+  std::string point;                       // the point's name (its run directory's name)
+  std::int64_t index = -1;                 // the point's index in the design
+  std::uint64_t seed = 0;
+  std::vector<std::string> axis_values;    // one per layout axis: the value's TOML text
+  std::string config_digest;
+  std::string checkpoint;                  // "cycle-0012.h5": the run's last checkpoint
+  std::string checkpoint_digest;           // the state digest the journal records for it
+  std::int64_t cycles = 0, steps = 0;      // run_finished's cycles and step
+  std::string finish_reason;               // "limit_cycle", "max_cycles"
+  std::optional<std::int64_t> stationary_cycle;  // limit_cycle_reached's cycle
+  std::optional<double> cpu_seconds, wall_seconds;  // summed over the journal's timed events
+  std::string producer;
+};
+
+// Fills checkpoint, checkpoint_digest, cycles, steps, finish_reason, stationary_cycle and the
+// CPU and wall seconds (the cpu_seconds and seconds of every run_stopped and run_finished
+// event; none when run_finished has no cpu_seconds) from RUN/journal.jsonl. Throws TableError
+// when the journal has no run_finished event or no digest for the final checkpoint.
+void read_run_facts(const std::filesystem::path& run_dir, RunFacts& facts);
+
+using Row = std::vector<std::string>;
+
+// The row of a finished run: its facts and its analysis (analyze_run at the last cycle).
+// Throws TableError when the analysis does not fit the layout (more cycles or samples than it
+// has columns), std::logic_error for a scalar this binary has no column for (a new scalar of
+// the analyzer must be added to the table's schema, analyzer/results_table.cpp).
+Row make_row(const TableLayout& layout, const RunFacts& facts, const Report& analysis);
+
+// The row of the finished run in `run_dir`: `facts` holds the point's identity (point, index,
+// seed, axis values, config digest, producer), the rest is read from the
+// journal (read_run_facts) and checked against the analysis: the journal's final checkpoint
+// must be the one analysed (the newest on disk) with the digest the journal recorded. Throws
+// TableError naming the file otherwise.
+Row finished_run_row(const TableLayout& layout, const std::filesystem::path& run_dir, RunFacts facts,
+                     const RunData& run, const Report& analysis);
+
+// A table as read: the header, the rows in file order and the line each starts on.
+struct ResultsTable {
+  std::filesystem::path file;
+  std::vector<std::string> header;         // empty when the file does not exist
+  std::vector<Row> rows;
+  std::vector<std::size_t> lines;
+  TableLayout layout;                      // the layout whose header it is
+  // The row of point `name`, if any.
+  std::optional<std::size_t> find(const std::string& point) const;
+  // A column's cell of row r ("" when the table has no such column).
+  const std::string& cell(std::size_t r, const std::string& column) const;
+  std::map<std::string, std::size_t> column_index;
+};
+
+// Reads FILE and its sidecar. An absent FILE is an empty table. Throws TableError naming the
+// file and line for a header this binary does not write, a sidecar that does not describe that
+// header, a malformed row (wrong field count, a number that does not parse, a bad digest) or a
+// point given twice.
+ResultsTable read_table(const std::filesystem::path& file);
+
+// TableError unless `t` (when it has a header) was written for `layout`: names the file, line 1
+// and the first column that differs.
+void check_layout(const ResultsTable& t, const TableLayout& layout);
+
+enum class Appended { Added, AlreadyPresent };
+
+// Appends `row` (make_row for `layout`) to FILE under an exclusive flock on FILE.lock: reads
+// the table (read_table, check_layout), returns AlreadyPresent when the row's point is there
+// with the same config_digest, throws TableError when it is there with another one, and
+// otherwise writes the old content plus the row to FILE.tmp, fsyncs it, renames it over FILE
+// and fsyncs the directory. The sidecar is written the same way when missing (before the
+// table, so a table never exists without it). Blocks while another process holds the lock.
+Appended append_row(const std::filesystem::path& file, const TableLayout& layout, const Row& row);
+
+// A run's analysis rebuilt from its row: the scalars (with unit, meaning and error) and the
+// tables aggregate() reads (network/fn_by_length, orientation/long and /short,
+// hysteresis/cycles, modulus/curves' loading branch of the analysed cycle), the run's name and
+// its stationary flag. aggregate() of these equals aggregate() of the runs' own analyses (the
+// curves to their stored digits). Throws TableError for a row the header does not fit.
+RunAnalysis report_from_row(const ResultsTable& table, std::size_t row);
+
+// Every row of the table, in file order.
+std::vector<RunAnalysis> analyses_from_table(const ResultsTable& table);
+
+// What granular-analyze needs of a sweep's manifest (DIR/sweep.json, sweep/design.hpp) to write
+// rows for its runs: the table layout and each point's identity.
+struct ManifestPoint {
+  std::int64_t index = -1;
+  std::uint64_t seed = 0;
+  std::string run_id;                      // XXH3-64 of the point's configuration (run.toml)
+  std::vector<std::string> values;         // one per axis, TOML text
+};
+struct SweepManifest {
+  std::optional<TableLayout> layout;       // absent in a manifest of an older granular-sweep
+  std::map<std::string, ManifestPoint> points;  // by name
+};
+// Throws TableError naming the file (and line, for JSON syntax) when it cannot be read.
+SweepManifest read_manifest(const std::filesystem::path& file);
+
+}  // namespace gs::analysis
