@@ -15,6 +15,7 @@
 #include <toml++/toml.h>
 
 #include "sim/snapshot.hpp"
+#include "sweep/results.hpp"
 
 namespace fs = std::filesystem;
 
@@ -117,6 +118,31 @@ std::string json_escape(const std::string& s) {
 }
 
 std::string q(const std::string& s) { return "\"" + json_escape(s) + "\""; }
+
+// What granular-analyze needs to write rows of this design's results table (the columns'
+// design-dependent part, sweep/results.hpp).
+std::string results_layout_json(const Design& d) {
+  const analysis::TableLayout l = table_layout(d);
+  std::ostringstream o;
+  o << "{\"axes\": [";
+  for (std::size_t a = 0; a < l.axes.size(); ++a)
+    o << (a ? ", " : "") << "{\"label\": " << q(l.axes[a].label) << ", \"key\": " << q(l.axes[a].key)
+      << ", \"unit\": " << q(l.axes[a].unit) << "}";
+  o << "], \"cycles\": " << l.cycles << ", \"branch_samples\": " << l.branch_samples << "}";
+  return o.str();
+}
+
+void write_manifest(const Design& d, const fs::path& file) {
+  // Unique temporary name: Slurm array tasks may write the same manifest at the same time.
+  const fs::path tmp = file.string() + ".tmp-" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << manifest_json(d);
+    out.flush();
+    if (!out) throw std::runtime_error(tmp.string() + ": cannot write");
+  }
+  fs::rename(tmp, file);
+}
 
 }  // namespace
 
@@ -346,7 +372,7 @@ std::string manifest_json(const Design& d) {
   }
   o << "],\n  \"seeds\": [";
   for (std::size_t s = 0; s < d.seeds.size(); ++s) o << (s ? ", " : "") << d.seeds[s];
-  o << "],\n  \"points\": [\n";
+  o << "],\n  \"results_layout\": " << results_layout_json(d) << ",\n  \"points\": [\n";
   for (std::size_t k = 0; k < d.points.size(); ++k) {
     const Point& p = d.points[k];
     o << "    {\"index\": " << p.index << ", \"name\": " << q(p.name) << ", \"dir\": " << q("runs/" + p.name)
@@ -371,19 +397,14 @@ void write_or_check_manifest(const Design& d, const fs::path& dir) {
       throw SweepError(file.string() + ": this directory holds another sweep (design_digest " +
                        (digest.empty() ? std::string("missing") : digest) + ", this design's is " + d.digest +
                        "); choose a new --out, or rerun with the sweep file that made it");
+    // The same design from a granular-sweep that wrote no results layout: granular-analyze
+    // needs it to append rows, so the manifest is written again (same design, same digest).
+    if (old.find("\"results_layout\"") == std::string::npos) write_manifest(d, file);
     return;
   }
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw SweepError(dir.string() + ": exists and is not a directory");
   fs::create_directories(dir / "runs");
-  // Unique temporary name: Slurm array tasks may write the same manifest at the same time.
-  const fs::path tmp = file.string() + ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << manifest_json(d);
-    out.flush();
-    if (!out) throw std::runtime_error(tmp.string() + ": cannot write");
-  }
-  fs::rename(tmp, file);
+  write_manifest(d, file);
 }
 
 }  // namespace gs::sweep

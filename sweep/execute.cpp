@@ -4,10 +4,13 @@
 #include <fstream>
 #include <sstream>
 
+#include "analyzer/analyze.hpp"
 #include "checkpoints/checkpoint.hpp"
 #include "checkpoints/journal.hpp"
 #include "sim/generate.hpp"
 #include "sim/runner.hpp"
+#include "sweep/progress.hpp"
+#include "sweep/results.hpp"
 
 namespace fs = std::filesystem;
 
@@ -19,6 +22,7 @@ const char* state_name(PointState s) {
     case PointState::Partial: return "partial";
     case PointState::Finished: return "finished";
     case PointState::Failed: return "failed";
+    case PointState::Recorded: return "finished (table)";
   }
   return "?";
 }
@@ -71,30 +75,46 @@ PointStatus point_status(const fs::path& run_dir, const Point& p) {
   return st;
 }
 
-PointResult run_point(const Design&, const Point& p, const fs::path& dir, const ExecOptions& opt) {
+namespace {
+
+// Runs or resumes the point's run (its journal records the computation's CPU and wall time).
+int compute(const Point& p, const fs::path& run, PointState before, const ExecOptions& opt) {
+  RunOptions ro;
+  ro.threads = opt.threads;
+  ro.progress = opt.verbose;
+  if (before != PointState::Absent) return resume_run(run, ro);
+  if (fs::exists(run)) fs::remove_all(run);  // empty, or only an empty checkpoints/
+  fs::create_directories(run.parent_path());
+  return run_new(p.config, run, ro);
+}
+
+}  // namespace
+
+PointResult run_point(const Design& d, const Point& p, const fs::path& dir, const ExecOptions& opt) {
   PointResult r;
   const auto t0 = std::chrono::steady_clock::now();
   const fs::path run = point_dir(dir, p);
   try {
-    const PointStatus before = point_status(run, p);
-    r.before = before.state;
-    if (before.state == PointState::Finished) {
-      r.after = before;
+    // The table first: a recorded point is finished even when its run directory is gone.
+    const auto recorded = recorded_points(d, opt.results);
+    if (const auto it = recorded.find(p.index); it != recorded.end()) {
+      r.before = r.after.state = PointState::Recorded;
+      r.after.cycles = it->second.cycles;
+      r.after.finish_reason = it->second.finish_reason;
       return r;
     }
-    RunOptions ro;
-    ro.threads = opt.threads;
-    ro.progress = opt.verbose;
-    r.computed = true;
-    if (before.state == PointState::Absent) {
-      if (fs::exists(run)) fs::remove_all(run);  // empty, or only an empty checkpoints/
-      fs::create_directories(run.parent_path());
-      r.code = run_new(p.config, run, ro);
-    } else {
-      r.code = resume_run(run, ro);
+    const PointStatus before = point_status(run, p);
+    r.before = before.state;
+    r.after = before;
+    if (before.state != PointState::Finished) {
+      r.computed = true;
+      r.code = compute(p, run, before.state, opt);
+      r.after = point_status(run, p);
+      if (r.code != 0) r.message = "the run failed (journal: " + (run / "journal.jsonl").string() + ")";
     }
-    r.after = point_status(run, p);
-    if (r.code != 0) r.message = "the run failed (journal: " + (run / "journal.jsonl").string() + ")";
+    if (r.code == 0 && r.after.state == PointState::Finished)
+      r.row = record_run(d, p, dir, opt.results) == analysis::Appended::Added ? RowOutcome::Appended
+                                                                             : RowOutcome::AlreadyThere;
   } catch (const ConfigError& e) {
     r.code = 2, r.message = e.what();
   } catch (const PackingError& e) {
@@ -105,11 +125,28 @@ PointResult run_point(const Design&, const Point& p, const fs::path& dir, const 
     r.code = 2, r.message = e.what();
   } catch (const ckpt::CheckpointError& e) {
     r.code = 2, r.message = e.what();
+  } catch (const analysis::BadInput& e) {
+    r.code = 2, r.message = e.what();
   } catch (const std::exception& e) {
     r.code = 1, r.message = e.what();
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
+}
+
+int run_in_turn(const Design& d, const fs::path& dir, const ExecOptions& opt, const std::vector<std::int64_t>& which) {
+  SweepProgress progress(d, dir, opt.results, 1, which);
+  int worst = 0;
+  for (const std::int64_t i : which) {
+    const Point& p = d.points[static_cast<std::size_t>(i)];
+    progress.started(p);
+    const PointResult r = run_point(d, p, dir, opt);
+    progress.finished(p, r);
+    if (r.code == 2) worst = 2;
+    else if (r.code != 0 && worst == 0) worst = 1;
+  }
+  progress.summary();
+  return worst;
 }
 
 }  // namespace gs::sweep

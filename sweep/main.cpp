@@ -4,14 +4,17 @@
 // journals and checkpoints. Modes: one process running the points in turn; one point per
 // Slurm array task (--task-index I or SLURM_ARRAY_TASK_ID); MPI (mpirun -n K), rank 0 handing
 // out points to the other ranks as they finish. docs/SWEEP.md.
-// Exit codes: 0 every point finished, 1 a run failed (the others still ran), 2 bad usage or
-// a bad sweep file (nothing written).
+// Every finished run is analysed by the process that ran it and appended as one row to the
+// results table (DIR/results.csv, or --results FILE), the sweep's durable product.
+// Exit codes: 0 every point finished, 1 a run failed (the others still ran), 2 bad usage,
+// a bad sweep file or a results table of another design (nothing written).
 #include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,6 +25,7 @@
 #include "sim/runner.hpp"
 #include "sweep/execute.hpp"
 #include "sweep/progress.hpp"
+#include "sweep/results.hpp"
 #ifdef GS_HAVE_MPI
 #include "sweep/mpi_mode.hpp"
 #endif
@@ -42,19 +46,30 @@ bool launched_by_mpirun() {
   return false;
 }
 
-int run_plain(const Design& d, const fs::path& dir, const ExecOptions& opt, const std::vector<std::int64_t>& which) {
-  SweepProgress progress(d, dir, 1, which);
-  int worst = 0;
-  for (const std::int64_t i : which) {
-    const Point& p = d.points[static_cast<std::size_t>(i)];
-    progress.started(p);
-    const PointResult r = run_point(d, p, dir, opt);
-    progress.finished(p, r);
-    if (r.code == 2) worst = 2;
-    else if (r.code != 0 && worst == 0) worst = 1;
+// The points of `which` that the results table does not hold yet.
+std::vector<std::int64_t> unrecorded(const std::vector<std::int64_t>& which,
+                                     const std::map<std::int64_t, RecordedRun>& recorded) {
+  std::vector<std::int64_t> left;
+  for (const std::int64_t i : which)
+    if (!recorded.count(i)) left.push_back(i);
+  return left;
+}
+
+int print_status(const Design& design, const fs::path& dir, const fs::path& results) {
+  const auto recorded = recorded_points(design, results);
+  for (const Point& p : design.points) {
+    PointStatus s;
+    if (const auto it = recorded.find(p.index); it != recorded.end()) {
+      s.state = PointState::Recorded;
+      s.cycles = it->second.cycles;
+      s.finish_reason = it->second.finish_reason;
+    } else {
+      s = point_status(point_dir(dir, p), p);
+    }
+    std::printf("%6lld  %-40s %-16s %3lld cycles %s\n", static_cast<long long>(p.index), p.name.c_str(),
+                state_name(s.state), static_cast<long long>(s.cycles), s.finish_reason.c_str());
   }
-  progress.summary();
-  return worst;
+  return 0;
 }
 
 }  // namespace
@@ -79,7 +94,12 @@ int main(int argc, char** argv) {
                  "Run only these points, in this order: indices and ranges, e.g. 25,1,13-15 (plain and MPI modes; a "
                  "later run with more points extends the same sweep directory)");
   app.add_flag("--list", list, "Print the number of points N and exit (sbatch --array=0-$((N-1)))");
-  app.add_flag("--status", status, "Print each point's index, name and state (absent, partial, finished, failed) and exit");
+  std::string results;
+  app.add_option("--results", results,
+                 "The results table: one CSV row per finished run, appended as runs finish (default DIR/results.csv; "
+                 "its units in FILE-columns.csv). A point whose row is in it is finished, even without its run directory");
+  app.add_flag("--status", status,
+               "Print each point's index, name and state (absent, partial, finished, failed, finished (table)) and exit");
   app.add_flag("--verbose", verbose, "Also print each run's own per-cycle lines");
   try {
     app.parse(argc, argv);
@@ -119,18 +139,14 @@ int main(int argc, char** argv) {
   ExecOptions opt;
   opt.threads = threads;
   opt.verbose = verbose;
+  opt.results = results_file(dir, results);
 
   if (status) {
     try {
-      for (const Point& p : design.points) {
-        const PointStatus s = point_status(point_dir(dir, p), p);
-        std::printf("%6lld  %-40s %-9s %3lld cycles %s\n", static_cast<long long>(p.index), p.name.c_str(),
-                    state_name(s.state), static_cast<long long>(s.cycles), s.finish_reason.c_str());
-      }
+      return print_status(design, dir, opt.results);
     } catch (const std::exception& e) {
       return fail_input(e.what());
     }
-    return 0;
   }
 
 #ifdef GS_HAVE_MPI
@@ -173,6 +189,13 @@ int main(int argc, char** argv) {
     for (std::int64_t i = 0; i < n; ++i) which.push_back(i);
   }
   try {
+    // The table before anything is written: one of another design is refused here, and a
+    // sweep whose points are all in it has nothing to do, run directories or not.
+    if (unrecorded(which, recorded_points(design, opt.results)).empty()) {
+      std::printf("sweep %s: all %zu points are in %s: nothing left to do\n", design.name.c_str(), which.size(),
+                  opt.results.string().c_str());
+      return 0;
+    }
     write_or_check_manifest(design, dir);
   } catch (const SweepError& e) {
     return fail_input(e.what());
@@ -180,5 +203,5 @@ int main(int argc, char** argv) {
     std::cerr << "granular-sweep: " << e.what() << "\n";
     return 1;
   }
-  return run_plain(design, dir, opt, which);
+  return run_in_turn(design, dir, opt, which);
 }

@@ -8,16 +8,19 @@
 #include <algorithm>
 #include <deque>
 #include <iostream>
+#include <map>
 #include <thread>
 
 #include "sweep/progress.hpp"
+#include "sweep/results.hpp"
 
 namespace fs = std::filesystem;
 
 namespace gs::sweep {
 namespace {
 
-constexpr int kTagReport = 1;  // worker -> coordinator: {point, code, computed, state, seconds, before}
+constexpr int kTagReport = 1;  // worker -> coordinator: {point, code, computed, state, seconds, before, row}
+constexpr int kReport = 7;
 constexpr int kTagWork = 2;    // coordinator -> worker: point index, or -1: stop
 
 struct Mpi {
@@ -31,22 +34,17 @@ struct Mpi {
   int rank = 0, size = 1;
 };
 
-int coordinator(const Design& d, const fs::path& dir, int workers, const std::vector<std::int64_t>& order) {
-  SweepProgress progress(d, dir, workers, order);
+// Every candidate without a row in the table goes to a worker: one finished on disk is only
+// analysed and appended there, so that the coordinator stays free to hand out work.
+int coordinator(const Design& d, const fs::path& dir, const ExecOptions& opt, int workers,
+                const std::vector<std::int64_t>& order, const std::map<std::int64_t, RecordedRun>& recorded) {
+  SweepProgress progress(d, dir, opt.results, workers, order);
   std::deque<std::int64_t> pending;
   std::vector<std::int64_t> candidates = order;
   if (candidates.empty())
     for (const Point& p : d.points) candidates.push_back(p.index);
-  for (const std::int64_t i : candidates) {
-    const Point& p = d.points[static_cast<std::size_t>(i)];
-    PointState s = PointState::Absent;
-    try {
-      s = point_status(point_dir(dir, p), p).state;
-    } catch (const std::exception&) {
-      // the worker reports it
-    }
-    if (s != PointState::Finished) pending.push_back(p.index);
-  }
+  for (const std::int64_t i : candidates)
+    if (!recorded.count(i)) pending.push_back(i);
   // Longest first within each packing (seed) block: the step count per unit of simulated time
   // grows as 1 / dt ~ 1 / (1 - delta) (dt follows the smallest grain) and the work per step with
   // N, so handing out the costly points first evens out the workers' last runs, while the
@@ -63,6 +61,9 @@ int coordinator(const Design& d, const fs::path& dir, int workers, const std::ve
     if (block(a) != block(b)) return block(a) < block(b);
     return cost(a) > cost(b);
   });
+  if (pending.empty())
+    std::printf("sweep %s: all %zu points are in %s: nothing left to do\n", d.name.c_str(), candidates.size(),
+                opt.results.string().c_str());
   std::printf("MPI: %d workers (rank 0 coordinates), %zu points to run\n", workers, pending.size());
   std::fflush(stdout);
   int active = workers, worst = 0;
@@ -74,8 +75,8 @@ int coordinator(const Design& d, const fs::path& dir, int workers, const std::ve
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       continue;
     }
-    double msg[6];
-    MPI_Recv(msg, 6, MPI_DOUBLE, st.MPI_SOURCE, kTagReport, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    double msg[kReport];
+    MPI_Recv(msg, kReport, MPI_DOUBLE, st.MPI_SOURCE, kTagReport, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     const auto point = static_cast<std::int64_t>(msg[0]);
     if (point >= 0) {
       PointResult r;
@@ -84,9 +85,10 @@ int coordinator(const Design& d, const fs::path& dir, int workers, const std::ve
       r.after.state = static_cast<PointState>(static_cast<int>(msg[3]));
       r.seconds = msg[4];
       r.before = static_cast<PointState>(static_cast<int>(msg[5]));
+      r.row = static_cast<RowOutcome>(static_cast<int>(msg[6]));
       const Point& p = d.points[static_cast<std::size_t>(point)];
       try {
-        r.after = point_status(point_dir(dir, p), p);
+        if (r.after.state != PointState::Recorded) r.after = point_status(point_dir(dir, p), p);
       } catch (const std::exception& e) {
         r.message = e.what();
       }
@@ -109,9 +111,9 @@ int coordinator(const Design& d, const fs::path& dir, int workers, const std::ve
 }
 
 void worker(const Design& d, const fs::path& dir, const ExecOptions& opt) {
-  double msg[6] = {-1, 0, 0, 0, 0, 0};
+  double msg[kReport] = {-1, 0, 0, 0, 0, 0, 0};
   for (;;) {
-    MPI_Send(msg, 6, MPI_DOUBLE, 0, kTagReport, MPI_COMM_WORLD);
+    MPI_Send(msg, kReport, MPI_DOUBLE, 0, kTagReport, MPI_COMM_WORLD);
     long long next = -1;
     MPI_Recv(&next, 1, MPI_LONG_LONG, 0, kTagWork, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     if (next < 0) return;
@@ -124,6 +126,7 @@ void worker(const Design& d, const fs::path& dir, const ExecOptions& opt) {
     msg[3] = static_cast<double>(static_cast<int>(r.after.state));
     msg[4] = r.seconds;
     msg[5] = static_cast<double>(static_cast<int>(r.before));
+    msg[6] = static_cast<double>(static_cast<int>(r.row));
   }
 }
 
@@ -139,8 +142,10 @@ int run_mpi(const Design& d, const fs::path& dir, const ExecOptions& opt, const 
   Mpi mpi;
   int ok = 1;
   std::string problem;
+  std::map<std::int64_t, RecordedRun> recorded;
   if (mpi.rank == 0) {
     try {
+      recorded = recorded_points(d, opt.results);  // a table of another design is refused here
       write_or_check_manifest(d, dir);
     } catch (const std::exception& e) {
       ok = 0;
@@ -154,23 +159,13 @@ int run_mpi(const Design& d, const fs::path& dir, const ExecOptions& opt, const 
   }
   if (mpi.size < 2) {
     // One rank: nothing to coordinate; run the points in turn.
-    SweepProgress progress(d, dir, 1, order);
-    int worst = 0;
     std::vector<std::int64_t> which = order;
     if (which.empty())
       for (const Point& p : d.points) which.push_back(p.index);
-    for (const std::int64_t i : which) {
-      const Point& p = d.points[static_cast<std::size_t>(i)];
-      const PointResult r = run_point(d, p, dir, opt);
-      progress.finished(p, r);
-      if (r.code == 2) worst = 2;
-      else if (r.code != 0 && worst == 0) worst = 1;
-    }
-    progress.summary();
-    return worst;
+    return run_in_turn(d, dir, opt, which);
   }
   int code = 0;
-  if (mpi.rank == 0) code = coordinator(d, dir, mpi.size - 1, order);
+  if (mpi.rank == 0) code = coordinator(d, dir, opt, mpi.size - 1, order, recorded);
   else worker(d, dir, opt);
   // Every rank exits with the coordinator's verdict.
   MPI_Bcast(&code, 1, MPI_INT, 0, MPI_COMM_WORLD);

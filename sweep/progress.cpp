@@ -1,24 +1,32 @@
 #include "sweep/progress.hpp"
 
 #include "sim/runner.hpp"
+#include "sweep/results.hpp"
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <string>
 
 namespace gs::sweep {
 
-SweepProgress::SweepProgress(const Design& d, const std::filesystem::path& dir, int workers,
-                             const std::vector<std::int64_t>& which)
-    : d_(d), total_(static_cast<std::int64_t>(which.empty() ? d.points.size() : which.size())),
+SweepProgress::SweepProgress(const Design& d, const std::filesystem::path& dir, const std::filesystem::path& results,
+                             int workers, const std::vector<std::int64_t>& which)
+    : d_(d), results_(results), total_(static_cast<std::int64_t>(which.empty() ? d.points.size() : which.size())),
       workers_(std::max(1, workers)), start_(std::chrono::steady_clock::now()) {
   std::vector<std::int64_t> all = which;
   if (all.empty())
     for (const Point& p : d.points) all.push_back(p.index);
+  std::map<std::int64_t, RecordedRun> recorded;
+  try {
+    recorded = recorded_points(d, results);
+  } catch (const std::exception&) {
+    // run_point reports it for every point
+  }
   for (const std::int64_t i : all) {
     const Point& p = d.points[static_cast<std::size_t>(i)];
     try {
-      if (point_status(point_dir(dir, p), p).state == PointState::Finished) ++done_;
+      if (recorded.count(i) || point_status(point_dir(dir, p), p).state == PointState::Finished) ++done_;
     } catch (const std::exception&) {
       // run_point reports it when the point's turn comes
     }
@@ -40,8 +48,19 @@ void SweepProgress::started(const Point& p, int worker) {
 
 void SweepProgress::finished(const Point& p, const PointResult& r, int worker) {
   std::string what;
+  const std::string row = r.row == RowOutcome::Appended       ? "; row appended to " + results_.string()
+                          : r.row == RowOutcome::AlreadyThere ? "; its row is in " + results_.string()
+                                                              : "";
   if (!r.computed && r.code == 0) {
-    what = "already finished, skipped";
+    what = r.before == PointState::Recorded ? "already finished, skipped (its row is in " + results_.string() + ")"
+           : r.row == RowOutcome::Appended  ? "already finished, skipped; analysed" + row
+                                            : "already finished, skipped" + row;
+  } else if (!r.computed) {
+    // Counted as done at the start (finished on disk, or in the table), it failed after all:
+    // its row could not be written (a table that refuses it, a run that cannot be analysed).
+    if (r.before == PointState::Finished || r.before == PointState::Recorded) --done_;
+    ++failed_;
+    what = "FAILED (exit " + std::to_string(r.code) + ")";
   } else {
     if (r.code == 0 && r.after.state == PointState::Finished) ++done_;
     else if (r.code != 0 || r.after.state == PointState::Failed) ++failed_;
@@ -50,7 +69,7 @@ void SweepProgress::finished(const Point& p, const PointResult& r, int worker) {
     what = std::string(r.before == PointState::Absent ? "ran" : "resumed") + " in " + format_duration(r.seconds) +
            ": " + (r.code == 0 ? r.after.finish_reason.empty() ? std::string(state_name(r.after.state)) : r.after.finish_reason
                                : "FAILED (exit " + std::to_string(r.code) + ")") +
-           ", " + std::to_string(r.after.cycles) + " cycles";
+           ", " + std::to_string(r.after.cycles) + " cycles" + row;
   }
   const std::int64_t remaining = total_ - done_ - failed_;
   std::string eta = "?";
