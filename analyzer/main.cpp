@@ -1,5 +1,6 @@
 // granular-analyze RUN [--cycle N|last] [--out DIR]: every measure of Secs. III-IV from a run
-// directory, offline. Reads the run through the checkpoint contract only, writes summary.json,
+// directory, offline. granular-analyze --sweep DIR / --sweep-table FILE: the ensemble of a
+// sweep from its results table (docs/ANALYSIS.md "Sweeps"). Reads the run through the checkpoint contract only, writes summary.json,
 // one CSV per table, results.h5 and the figures into DIR (default RUN/analysis) through a
 // staging directory, and prints a short summary. Exit codes: 0 success (also when the figures
 // cannot be drawn: the data are written and the reason is printed), 1 failure while writing,
@@ -27,6 +28,7 @@
 #include "analyzer/ensemble.hpp"
 #include "analyzer/output.hpp"
 #include "analyzer/report.hpp"
+#include "analyzer/results_table.hpp"
 #include "analyzer/run_data.hpp"
 #include "checkpoints/journal.hpp"
 #include "checkpoints/checkpoint.hpp"
@@ -38,7 +40,7 @@ using namespace gs::analysis;
 namespace {
 
 struct Options {
-  fs::path run, out, sweep;
+  fs::path run, out, sweep, sweep_table, results;
   double k_stress = std::nan("");
   std::string cycle = "last";
   std::optional<double> tolerance;
@@ -195,76 +197,121 @@ bool finished(const fs::path& run) {
   return false;
 }
 
-// granular-analyze --sweep DIR: every finished run of DIR/runs/ (analysis cached in
-// RUN/analysis, reused while its cache key matches), then the ensemble into DIR/analysis.
-int analyze_sweep(const Options& o, const AnalyzeOptions& ao) {
-  const fs::path runs_dir = o.sweep / "runs";
-  if (!fs::is_directory(runs_dir)) {
-    std::cerr << "granular-analyze: bad input: --sweep " << o.sweep.string() << ": no directory " << runs_dir.string()
-              << " (not a granular-sweep directory)\n";
-    return 2;
-  }
-  std::vector<fs::path> dirs;
-  for (const auto& e : fs::directory_iterator(runs_dir))
-    if (e.is_directory()) dirs.push_back(e.path());
-  std::sort(dirs.begin(), dirs.end());
-  std::vector<RunAnalysis> analyses;
-  std::string listing = "run\tstate\n";
-  std::size_t reused = 0, computed = 0, skipped = 0;
-  for (const fs::path& dir : dirs) {
-    const std::string name = dir.filename().string();
+std::string read_file_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+// The run's analysis at the table's options (the last cycle, the defaults): RUN/analysis/results.h5
+// when its cache key says it is that analysis of that checkpoint, else computed.
+Report table_analysis(const fs::path& dir, const RunData& run) {
+  const AnalyzeOptions defaults;
+  const auto [checkpoint, digest] = last_checkpoint(dir);
+  const fs::path cached = dir / "analysis" / "results.h5";
+  if (fs::exists(cached)) {
     try {
-      if (!finished(dir)) {
-        ++skipped;
-        listing += name + "\tnot finished (not analysed)\n";
-        continue;
-      }
-      const auto [checkpoint, digest] = last_checkpoint(dir);
-      const std::string key = analysis_cache_key(checkpoint, digest, ao);
-      const fs::path cached = dir / "analysis" / "results.h5";
-      RunAnalysis ra{name, {}};
-      bool hit = false;
-      if (fs::exists(cached)) {
-        try {
-          Report r = read_results_h5(cached);
-          const auto t = r.texts.find("run");
-          if (t != r.texts.end() && t->second.count("cache_key") && t->second.at("cache_key") == key) {
-            ra.report = std::move(r);
-            hit = true;
-          }
-        } catch (const gs::ckpt::CheckpointError&) {
-          // a damaged cache is recomputed
-        }
-      }
-      if (!hit) {
-        const RunData run = load_run(dir);
-        ra.report = analyze_run(run, choose_cycle(run, ao.cycle), ao);
-        StagedDirectory staged(dir / "analysis");
-        write_report(ra.report, staged.path());
-        staged.commit();
-        ++computed;
-      } else {
-        ++reused;
-      }
-      listing += name + (hit ? "\tanalysis reused\n" : "\tanalysed\n");
-      analyses.push_back(std::move(ra));
-    } catch (const std::exception& e) {
-      ++skipped;
-      listing += name + "\tskipped: " + e.what() + "\n";
-      std::cerr << "granular-analyze: skipping " << dir.string() << ": " << e.what() << "\n";
+      Report r = read_results_h5(cached);
+      const auto t = r.texts.find("run");
+      if (t != r.texts.end() && t->second.count("cache_key") &&
+          t->second.at("cache_key") == analysis_cache_key(checkpoint, digest, defaults))
+        return r;
+    } catch (const gs::ckpt::CheckpointError&) {
+      // a damaged cache is recomputed
     }
   }
-  if (analyses.empty()) {
-    std::cerr << "granular-analyze: bad input: --sweep " << o.sweep.string() << ": no finished run in " << runs_dir.string()
-              << "\n";
-    return 2;
+  return analyze_run(run, choose_cycle(run, defaults.cycle), defaults);
+}
+
+struct Appending {
+  std::size_t appended = 0, present = 0, unfinished = 0, skipped = 0;
+  std::string listing = "run\tstate\n";
+};
+
+// One run directory of the sweep: its row appended when it is finished and not in the table.
+// A run that cannot be analysed is listed and skipped; a table that refuses the row (another
+// layout, the point recorded with another configuration) throws TableError.
+void append_run(const fs::path& dir, const SweepManifest& m, const fs::path& manifest_file, const fs::path& table,
+                const ResultsTable& before, Appending& a) {
+  const std::string name = dir.filename().string();
+  const auto point = m.points.find(name);
+  if (point == m.points.end()) {
+    ++a.skipped;
+    a.listing += name + "\tnot a point of " + manifest_file.string() + " (left out)\n";
+    return;
   }
+  if (const auto r = before.find(name)) {
+    const std::string digest = config_digest(read_file_text(dir / "run.toml"));
+    if (before.cell(*r, "config_digest") != digest)
+      throw TableError(table.string() + ":" + std::to_string(before.lines[*r]) + ": point " + name +
+                       " is recorded with config_digest " + before.cell(*r, "config_digest") + ", " +
+                       (dir / "run.toml").string() + " has " + digest +
+                       ": the table holds another run under this name; use another --results FILE");
+    ++a.present;
+    a.listing += name + "\tin the table\n";
+    return;
+  }
+  try {
+    if (!finished(dir)) {
+      ++a.unfinished;
+      a.listing += name + "\tnot finished (no row)\n";
+      return;
+    }
+    if (!m.layout)
+      throw TableError(manifest_file.string() + ": no results_layout (written by an older granular-sweep): run "
+                       "granular-sweep SWEEP.toml --out " + manifest_file.parent_path().string() +
+                       " once; it records the layout and appends the finished runs itself");
+    const RunData run = load_run(dir);
+    if (run.run_id != point->second.run_id)
+      throw TableError((dir / "run.toml").string() + ": run_id " + run.run_id + ", the manifest's point " + name +
+                       " has " + point->second.run_id + ": the directory holds another configuration");
+    RunFacts f;
+    f.point = name;
+    f.index = point->second.index;
+    f.seed = point->second.seed;
+    f.axis_values = point->second.values;
+    f.config_digest = config_digest(run.config_toml);
+    f.producer = gs::kProducer;
+    const Row row = finished_run_row(*m.layout, dir, f, run, table_analysis(dir, run));
+    const bool added = append_row(table, *m.layout, row) == Appended::Added;
+    (added ? a.appended : a.present) += 1;
+    a.listing += name + (added ? "\trow appended\n" : "\tin the table\n");
+  } catch (const TableError&) {
+    throw;
+  } catch (const std::exception& e) {
+    ++a.skipped;
+    a.listing += name + "\tskipped: " + e.what() + "\n";
+    std::cerr << "granular-analyze: skipping " << dir.string() << ": " << e.what() << "\n";
+  }
+}
+
+// Prints the ensemble's table of (delta, mu) points.
+void print_points(const Report& ensemble) {
+  const Table& pts = ensemble.tables.at("ensemble/points");
+  const auto col = [&](const std::string& n) -> const std::vector<double>& {
+    for (std::size_t c = 0; c < pts.names.size(); ++c)
+      if (pts.names[c] == n) return pts.columns[c];
+    throw std::logic_error("no column " + n);
+  };
+  std::printf("  delta    mu  runs  stat  K_peak[Pa] (+- sem)      K_at_stress[Pa]        Z       porosity  xi_av/Rav\n");
+  for (std::size_t k = 0; k < pts.rows(); ++k)
+    std::printf("  %5.2f  %4.2f  %4.0f  %4.0f  %.4g (+- %-8.2g)  %.4g (+- %-8.2g)  %6.3f  %8.4f  %8.4f\n", col("delta")[k],
+                col("mu")[k], col("runs")[k], col("runs_stationary")[k], col("K_peak_mean")[k], col("K_peak_sem")[k],
+                col("K_at_stress_mean")[k], col("K_at_stress_sem")[k], col("Z_mean")[k], col("porosity_mean")[k],
+                col("xi_av_over_Rav_mean")[k]);
+}
+
+// The ensemble of the table's rows into OUT (replaced atomically), with the figures.
+int write_ensemble(const ResultsTable& table, const fs::path& out, const Options& o, const std::string& listing,
+                   const std::string& what) {
+  const std::vector<RunAnalysis> analyses = analyses_from_table(table);
   EnsembleOptions eo;
   eo.k_stress = o.k_stress;
   Report ensemble = aggregate(analyses, eo);
-  // Row r of ensemble/runs is analyses[r]: its name in the texts.
+  // Row r of ensemble/runs is the table's row r: its point's name in the texts.
   for (std::size_t r = 0; r < analyses.size(); ++r) ensemble.text("runs", std::to_string(r), analyses[r].name);
-  const fs::path out = o.out.empty() ? o.sweep / "analysis" : o.out;
+  ensemble.text("ensemble", "results_table", fs::absolute(table.file).lexically_normal().string());
   try {
     StagedDirectory staged(out);
     write_report(ensemble, staged.path());
@@ -276,21 +323,9 @@ int analyze_sweep(const Options& o, const AnalyzeOptions& ao) {
     if (o.figures) figures_problem = draw_figures(staged.path(), "plot_sweep.py");
     staged.commit();
     const Scalar& ks = ensemble.scalars["ensemble"]["k_stress"];
-    std::cout << "sweep " << o.sweep.string() << ": " << analyses.size() << " runs analysed (" << computed << " computed, "
-              << reused << " reused from RUN/analysis), " << skipped << " skipped; "
-              << static_cast<long long>(ensemble.scalars["ensemble"]["points"].value) << " (delta, mu) points; "
-              << "K_at_stress at sigma_yy = " << sci(ks.value) << " Pa\n";
-    const Table& pts = ensemble.tables.at("ensemble/points");
-    const auto col = [&](const std::string& n) -> const std::vector<double>& {
-      for (std::size_t c = 0; c < pts.names.size(); ++c)
-        if (pts.names[c] == n) return pts.columns[c];
-      throw std::logic_error("no column " + n);
-    };
-    std::printf("  delta    mu  runs  K_peak[Pa] (+- sem)      K_at_stress[Pa]        Z       porosity  xi_av/Rav\n");
-    for (std::size_t k = 0; k < pts.rows(); ++k)
-      std::printf("  %5.2f  %4.2f  %4.0f  %.4g (+- %-8.2g)  %.4g (+- %-8.2g)  %6.3f  %8.4f  %8.4f\n", col("delta")[k],
-                  col("mu")[k], col("runs")[k], col("K_peak_mean")[k], col("K_peak_sem")[k], col("K_at_stress_mean")[k],
-                  col("K_at_stress_sem")[k], col("Z_mean")[k], col("porosity_mean")[k], col("xi_av_over_Rav_mean")[k]);
+    std::cout << what << "; " << static_cast<long long>(ensemble.scalars["ensemble"]["points"].value)
+              << " (delta, mu) points; K_at_stress at sigma_yy = " << sci(ks.value) << " Pa\n";
+    print_points(ensemble);
     std::cout << "written: " << staged.final_path().string() << " (summary.json, results.h5, runs.tsv, "
               << ensemble.tables.size() << " CSV tables" << (o.figures && figures_problem.empty() ? ", figures/*.png" : "")
               << ")\n";
@@ -303,6 +338,65 @@ int analyze_sweep(const Options& o, const AnalyzeOptions& ao) {
   return 0;
 }
 
+int bad_input(const std::string& what) {
+  std::cerr << "granular-analyze: bad input: " << what << "\n";
+  return 2;
+}
+
+// granular-analyze --sweep DIR: the finished runs of DIR/runs that the results table lacks are
+// analysed and appended, then the ensemble is computed from the table alone into DIR/analysis.
+int analyze_sweep(const Options& o) {
+  const fs::path manifest_file = o.sweep / "sweep.json";
+  const fs::path table_file = o.results.empty() ? o.sweep / "results.csv" : o.results;
+  if (!fs::is_regular_file(manifest_file))
+    return bad_input("--sweep " + o.sweep.string() + ": no " + manifest_file.string() + " (not a granular-sweep directory)");
+  Appending a;
+  try {
+    const SweepManifest m = read_manifest(manifest_file);
+    const ResultsTable before = read_table(table_file);
+    if (m.layout) check_layout(before, *m.layout);
+    std::vector<fs::path> dirs;
+    if (fs::is_directory(o.sweep / "runs"))
+      for (const auto& e : fs::directory_iterator(o.sweep / "runs"))
+        if (e.is_directory()) dirs.push_back(e.path());
+    std::sort(dirs.begin(), dirs.end());
+    for (const fs::path& dir : dirs) append_run(dir, m, manifest_file, table_file, before, a);
+    const ResultsTable table = read_table(table_file);
+    if (table.rows.empty())
+      return bad_input("--sweep " + o.sweep.string() + ": no finished run in " + (o.sweep / "runs").string() +
+                       " and no row in " + table_file.string());
+    for (std::size_t r = 0; r < table.rows.size(); ++r) {
+      const std::string& name = table.rows[r][0];
+      if (!fs::is_directory(o.sweep / "runs" / name)) a.listing += name + "\tin the table (no run directory)\n";
+    }
+    const std::string what = "sweep " + o.sweep.string() + ": " + std::to_string(table.rows.size()) + " runs in " +
+                             table_file.string() + " (" + std::to_string(a.appended) + " rows appended now), " +
+                             std::to_string(a.unfinished) + " not finished, " + std::to_string(a.skipped) + " skipped";
+    return write_ensemble(table, o.out.empty() ? o.sweep / "analysis" : o.out, o, a.listing, what);
+  } catch (const TableError& e) {
+    return bad_input(e.what());
+  }
+}
+
+// granular-analyze --sweep-table FILE: the ensemble of a results table, no sweep directory
+// needed (a committed table, a copy of a cluster's). OUT defaults to FILE's stem + -analysis
+// beside it.
+int analyze_table(const Options& o) {
+  try {
+    if (!fs::is_regular_file(o.sweep_table)) return bad_input("--sweep-table " + o.sweep_table.string() + ": no such file");
+    const ResultsTable table = read_table(o.sweep_table);
+    if (table.rows.empty()) return bad_input(o.sweep_table.string() + ": no row");
+    std::string listing = "run\tstate\n";
+    for (const Row& row : table.rows) listing += row[0] + "\tin the table\n";
+    const fs::path out =
+        o.out.empty() ? o.sweep_table.parent_path() / (o.sweep_table.stem().string() + "-analysis") : o.out;
+    return write_ensemble(table, out, o, listing,
+                          "table " + o.sweep_table.string() + ": " + std::to_string(table.rows.size()) + " runs");
+  } catch (const TableError& e) {
+    return bad_input(e.what());
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -311,12 +405,16 @@ int main(int argc, char** argv) {
                "Writes summary.json, one CSV per table, results.h5 and PNG figures into --out (docs/ANALYSIS.md)."};
   app.add_option("run", o.run, "Run directory (RUN/checkpoints/cycle-NNNN.h5)");
   app.add_option("--sweep", o.sweep,
-                 "A granular-sweep directory instead of RUN: analyse every finished run (cached in RUN/analysis) and "
-                 "write the ensemble (means, standard deviations, standard errors per (delta, mu)) and the paper's "
-                 "figures into --out (default DIR/analysis)");
+                 "A granular-sweep directory instead of RUN: append the rows of its finished runs that the results "
+                 "table lacks, then write the ensemble of the table (means, standard deviations, standard errors per "
+                 "(delta, mu)) and the paper's figures into --out (default DIR/analysis)");
+  app.add_option("--sweep-table", o.sweep_table,
+                 "A results table instead of RUN (no sweep directory needed): write its ensemble and figures into --out "
+                 "(default: beside it, FILE's stem + -analysis)");
+  app.add_option("--results", o.results, "With --sweep: the results table (default DIR/results.csv)");
   app.add_option("--k-stress", o.k_stress,
-                 "With --sweep: sigma_yy [Pa] at which K_at_stress is read on each run's loading branch (default: half "
-                 "the smallest peak sigma_yy of the ensemble)")
+                 "With --sweep or --sweep-table: sigma_yy [Pa] at which K_at_stress is read on each run's loading "
+                 "branch (default: half the smallest peak sigma_yy of the ensemble)")
       ->check(CLI::PositiveNumber);
   app.add_option("--cycle", o.cycle, "Cycle whose peak and loading branch are analysed: a number or 'last'")
       ->capture_default_str();
@@ -352,11 +450,21 @@ int main(int argc, char** argv) {
   ao.modulus.fit_lo = o.fit_window[0];
   ao.modulus.fit_hi = o.fit_window[1];
   ao.modulus.peak_strain_fraction = o.peak_window;
-  if (o.run.empty() == o.sweep.empty()) {
-    std::cerr << "granular-analyze: give either RUN or --sweep DIR\n" << app.help();
+  if (!o.run.empty() + !o.sweep.empty() + !o.sweep_table.empty() != 1) {
+    std::cerr << "granular-analyze: give one of RUN, --sweep DIR, --sweep-table FILE\n" << app.help();
     return 2;
   }
-  if (!o.sweep.empty()) return analyze_sweep(o, ao);
+  if (!o.results.empty() && o.sweep.empty()) return bad_input("--results FILE goes with --sweep DIR");
+  if (o.run.empty()) {
+    // The table holds each run's analysis at the last cycle with the default options: another
+    // cycle or fit is an analysis of single runs (granular-analyze RUN), not of the table.
+    for (const auto* name : {"--cycle", "--tolerance", "--fit-window", "--peak-window"})
+      if (app.count(name))
+        return bad_input(std::string(name) + " with --sweep or --sweep-table: the ensemble is computed from the "
+                         "results table, whose rows hold each run's analysis at its last cycle with the default "
+                         "options; analyse single runs with granular-analyze RUN " + name + " ...");
+    return o.sweep.empty() ? analyze_table(o) : analyze_sweep(o);
+  }
   if (o.out.empty()) o.out = o.run / "analysis";
 
   // Read and check everything before writing anything.
