@@ -22,7 +22,7 @@ foreach(src IN LISTS gs_test_sources)
     target_link_libraries(${name} PRIVATE gs_checkpoints)
   elseif(name MATCHES "^test_config")
     target_link_libraries(${name} PRIVATE gs_config)
-  elseif(name MATCHES "^test_sweep")
+  elseif(name MATCHES "^test_(sweep|results_table)")
     target_link_libraries(${name} PRIVATE gs_sweep)
   elseif(name MATCHES "^test_analy(sis|ze)_")
     # The analyzer's tests link the analysis library only, never the engine.
@@ -48,6 +48,14 @@ if(TARGET test_sweep_cli)
   # Not under the sanitizers: Open MPI's own allocations at exit read as leaks to LeakSanitizer.
   if(GS_WITH_MPI AND MPIEXEC_EXECUTABLE AND NOT GS_SANITIZE)
     target_compile_definitions(test_sweep_cli PRIVATE GS_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  endif()
+endif()
+
+# The results table: unit tests of the append protocol, and small sweeps run by the binaries.
+if(TARGET test_results_table)
+  add_dependencies(test_results_table granular-sweep granular-analyze)
+  if(GS_WITH_MPI AND MPIEXEC_EXECUTABLE AND NOT GS_SANITIZE)
+    target_compile_definitions(test_results_table PRIVATE GS_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   endif()
 endif()
 

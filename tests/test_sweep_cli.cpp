@@ -168,20 +168,26 @@ TEST(SweepCli, MpiTwoRanksRunsEveryPointLikeThePlainMode) {
 }
 #endif
 
-TEST(SweepCli, AnalyzeSweepAggregatesAndReusesEachRunsAnalysis) {
+TEST(SweepCli, AnalyzeSweepAppendsMissingRowsAndAggregatesTheTable) {
   const fs::path d = scratch("analyze");
   const fs::path design = tiny_design(d);
   ASSERT_EQ(sweep(design.string() + " --out " + (d / "s").string()).code, 0);
   const std::string analyze = std::string(GS_BINARY_DIR) + "/analyzer/granular-analyze --sweep " + (d / "s").string() +
                               " --no-figures";
+  // The sweep wrote both rows as its runs finished: nothing to append.
   const Result first = shell(analyze);
   ASSERT_EQ(first.code, 0) << first.output;
-  EXPECT_NE(first.output.find("2 runs analysed (2 computed, 0 reused"), std::string::npos) << first.output;
+  EXPECT_NE(first.output.find("2 runs in " + (d / "s" / "results.csv").string() + " (0 rows appended now)"),
+            std::string::npos) << first.output;
   EXPECT_TRUE(fs::exists(d / "s" / "analysis" / "ensemble" / "points.csv"));
-  EXPECT_TRUE(fs::exists(d / "s" / "runs" / "delta0.3_seed1" / "analysis" / "results.h5"));
+  // Without the table the finished runs are analysed and appended, once.
+  fs::remove(d / "s" / "results.csv");
   const Result second = shell(analyze);
   ASSERT_EQ(second.code, 0) << second.output;
-  EXPECT_NE(second.output.find("(0 computed, 2 reused"), std::string::npos) << second.output;
+  EXPECT_NE(second.output.find("(2 rows appended now)"), std::string::npos) << second.output;
+  const Result third = shell(analyze);
+  ASSERT_EQ(third.code, 0) << third.output;
+  EXPECT_NE(third.output.find("(0 rows appended now)"), std::string::npos) << third.output;
   // Not a sweep directory: exit 2 naming it.
   const Result bad = shell(std::string(GS_BINARY_DIR) + "/analyzer/granular-analyze --sweep " + (d / "none").string());
   EXPECT_EQ(bad.code, 2);
