@@ -186,6 +186,18 @@ std::optional<std::int64_t> add_hysteresis(const RunData& run, double tolerance,
   report.text(sec, "limit_cycle",
               limit ? "reached at cycle " + std::to_string(*limit)
                     : "not reached: the loop distance does not stay below the tolerance");
+  // The run's own verdict, by the criterion it ran with (loading.stationarity): a run stops at
+  // its first stationary cycle, so that is its last.
+  const bool stationary = run.finish_reason == "limit_cycle";
+  report.scalar(sec, "stationary", stationary ? 1.0 : 0.0, "1",
+                "1 when the run ended on a stationary loop by its own criterion (loading.stationarity), else 0");
+  report.scalar(sec, "stationary_cycle", stationary && !cycles.empty() ? static_cast<double>(cycles.back()) : kNaN, "1",
+                "the cycle at which the run's criterion found the loop stationary (NaN: not reached)");
+  report.text(sec, "stationarity",
+              run.parameters.stationarity + " criterion: " +
+                  (stationary ? "stationary at cycle " + std::to_string(cycles.back())
+                              : run.finish_reason.empty() ? "the run has not finished"
+                                                           : "not stationary (" + run.finish_reason + ")"));
   return limit;
 }
 

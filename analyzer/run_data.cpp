@@ -173,7 +173,21 @@ RunParameters read_parameters(const std::string& text) {
   p.max_strain = real("loading.max_strain");
   p.loop_tolerance = real("loading.loop_tolerance");
   p.min_cycles = integer("loading.min_cycles");
+  if (const auto v = doc.at_path("loading.stationarity").value<std::string>()) p.stationarity = *v;
   return p;
+}
+
+// /state/protocol's finish_reason attribute: empty while the run goes on. The analysis needs
+// only the samples and the peak, so a checkpoint without the restart state (one written by
+// another tool) is read as a run of unknown end, not refused.
+std::string finish_reason(const ckpt::Checkpoint& c) {
+  const auto g = c.groups.find("state/protocol");
+  if (g == c.groups.end()) return "";
+  const auto a = g->second.attributes.find("finish_reason");
+  if (a == g->second.attributes.end()) return "";
+  if (!std::holds_alternative<std::string>(a->second))
+    throw CheckpointError("", "/state/protocol/finish_reason", "not a string attribute");
+  return std::get<std::string>(a->second);
 }
 
 struct Listed {
@@ -247,6 +261,7 @@ RunData load_run(const std::filesystem::path& run_dir) {
       // Every cycle >= 1 keeps its maximum compression (/peak); cycle-0000 has none.
       if (cycle >= 1) cy.peak = read_peak(c);
       run.cycles.push_back(std::move(cy));
+      if (n + 1 == listed.size()) run.finish_reason = finish_reason(c);
     } catch (const CheckpointError& e) {
       if (!e.file().empty()) throw;
       rethrow_with_file(e, l.file);

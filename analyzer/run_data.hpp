@@ -52,8 +52,11 @@ struct RunParameters {
   std::int64_t grains = 0;
   double polydispersity = 0, mean_radius = 0, density = 0, friction = 0, max_strain = 0;
   double normal_stiffness = 0, tangential_stiffness = 0;
-  double loop_tolerance = 0;       // loading.loop_tolerance: the run's limit-cycle criterion
+  double loop_tolerance = 0;       // loading.loop_tolerance
   std::int64_t min_cycles = 0;     // loading.min_cycles
+  // loading.stationarity: how the run recognised its limit cycle ("statistical" or
+  // "loop_distance"; runs that predate the key used the loop distance).
+  std::string stationarity = "loop_distance";
 };
 
 struct RunData {
@@ -61,6 +64,10 @@ struct RunData {
   std::string run_id, config_toml;
   RunParameters parameters;
   std::vector<Cycle> cycles;       // ascending by cycle number, contiguous from 0 or 1
+  // Why the run ended, from its last checkpoint (/state/protocol finish_reason):
+  // "limit_cycle" (stationary by its own criterion at its last cycle), "max_cycles", or empty
+  // for a run that has not finished.
+  std::string finish_reason;
 };
 
 // Reads RUN/checkpoints/cycle-*.h5 (every one, verified). Throws ckpt::CheckpointError naming

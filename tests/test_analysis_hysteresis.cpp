@@ -139,6 +139,22 @@ TEST(AddHysteresis, TabulatesEveryCycleAndFindsTheLimitCycle) {
   EXPECT_EQ(limit, 5);
   EXPECT_EQ(r.scalars.at("hysteresis").at("limit_cycle").value, 5.0);
   EXPECT_EQ(r.tables.at("hysteresis/loops").rows(), 6u * 42u);
+  // No finish_reason: the run has not finished, so it is not (yet) stationary.
+  EXPECT_EQ(r.scalars.at("hysteresis").at("stationary").value, 0.0);
+  EXPECT_TRUE(std::isnan(r.scalars.at("hysteresis").at("stationary_cycle").value));
+
+  // The run's own verdict, whatever the loop distance says: stationary at its last cycle.
+  run.finish_reason = "limit_cycle";
+  run.parameters.stationarity = "statistical";
+  Report s;
+  add_hysteresis(run, 0.02, s);
+  EXPECT_EQ(s.scalars.at("hysteresis").at("stationary").value, 1.0);
+  EXPECT_EQ(s.scalars.at("hysteresis").at("stationary_cycle").value, 6.0);
+  EXPECT_EQ(s.texts.at("hysteresis").at("stationarity"), "statistical criterion: stationary at cycle 6");
+  run.finish_reason = "max_cycles";
+  Report m;
+  add_hysteresis(run, 0.02, m);
+  EXPECT_EQ(m.scalars.at("hysteresis").at("stationary").value, 0.0);
 }
 
 }  // namespace
