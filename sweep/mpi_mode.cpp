@@ -146,7 +146,11 @@ int run_mpi(const Design& d, const fs::path& dir, const ExecOptions& opt, const 
   if (mpi.rank == 0) {
     try {
       recorded = recorded_points(d, opt.results);  // a table of another design is refused here
-      write_or_check_manifest(d, dir);
+      // With every point in the table nothing is written: the coordinator says so and stops.
+      bool left = false;
+      for (const Point& p : d.points)
+        if (!recorded.count(p.index) && (order.empty() || std::count(order.begin(), order.end(), p.index))) left = true;
+      if (left) write_or_check_manifest(d, dir);
     } catch (const std::exception& e) {
       ok = 0;
       problem = e.what();
