@@ -281,13 +281,15 @@ std::string short_exponent(const std::string& s) {
 }
 
 // `digits` significant digits, the shorter of %g's form and the exponent form without trailing
-// zeros (0.000870708 -> 8.70708e-4). NaN is a missing value: an empty cell.
+// zeros (0.000870708 -> 8.70708e-4); whole numbers as they are (1000, not 1e3). NaN is a
+// missing value: an empty cell.
 std::string number(double v, int digits) {
   if (std::isnan(v)) return "";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*g", digits, v);
   const std::string g = short_exponent(buf);
+  if (v == std::trunc(v) && std::abs(v) < 1e15 && g.find('e') == std::string::npos) return g;
   std::snprintf(buf, sizeof buf, "%.*e", digits - 1, v);
   std::string e = buf;
   const auto at = e.find('e');
@@ -354,62 +356,84 @@ struct Record {
 };
 
 // RFC 4180: fields separated by commas, records by newlines (CRLF accepted), quoted fields
-// with doubled quotes inside. Blank lines are not records.
-std::vector<Record> parse_csv(const std::string& text, const std::string& file) {
-  std::vector<Record> out;
-  std::size_t line = 1, i = 0;
-  const auto fail = [&](const std::string& why) { return TableError(file + ":" + std::to_string(line) + ": " + why); };
-  while (i < text.size()) {
-    if (text[i] == '\n' || (text[i] == '\r' && i + 1 < text.size() && text[i + 1] == '\n')) {  // a blank line
-      i += text[i] == '\r' ? 2 : 1;
-      ++line;
-      continue;
-    }
-    Record r;
-    r.line = line;
-    std::string field;
-    for (;;) {
-      if (i < text.size() && text[i] == '"') {
-        ++i;
-        for (;;) {
-          if (i >= text.size()) throw fail("a quoted field is not closed");
-          if (text[i] == '"') {
-            if (i + 1 < text.size() && text[i + 1] == '"') {
-              field += '"';
-              i += 2;
-              continue;
-            }
-            ++i;
-            break;
-          }
-          if (text[i] == '\n') ++line;
-          field += text[i++];
-        }
-        if (i < text.size() && text[i] != ',' && text[i] != '\n' && text[i] != '\r')
-          throw fail("a character after the closing quote of a field");
-      } else {
-        while (i < text.size() && text[i] != ',' && text[i] != '\n' && text[i] != '\r') {
-          if (text[i] == '"') throw fail("a quote inside an unquoted field");
-          field += text[i++];
-        }
-      }
-      r.fields.push_back(std::move(field));
-      field.clear();
-      if (i < text.size() && text[i] == ',') {
-        ++i;
+// with doubled quotes inside. Blank lines are not records. Errors name the file and line.
+class CsvReader {
+ public:
+  CsvReader(const std::string& text, std::string file) : s_(text), file_(std::move(file)) {}
+
+  std::vector<Record> records() {
+    std::vector<Record> out;
+    while (i_ < s_.size()) {
+      if (at_newline()) {  // a blank line
+        newline();
         continue;
       }
-      if (i < text.size() && text[i] == '\r') ++i;
-      if (i < text.size() && text[i] == '\n') {
-        ++i;
-        ++line;
-      }
-      break;
+      out.push_back(record());
     }
-    out.push_back(std::move(r));
+    return out;
   }
-  return out;
-}
+
+ private:
+  TableError fail(const std::string& why) const {
+    return TableError(file_ + ":" + std::to_string(line_) + ": " + why);
+  }
+  bool at_newline() const { return s_[i_] == '\n' || (s_[i_] == '\r' && i_ + 1 < s_.size() && s_[i_ + 1] == '\n'); }
+  void newline() {
+    i_ += s_[i_] == '\r' ? 2 : 1;
+    ++line_;
+  }
+  bool at_field_end() const { return i_ >= s_.size() || s_[i_] == ',' || s_[i_] == '\n' || s_[i_] == '\r'; }
+
+  Record record() {
+    Record r;
+    r.line = line_;
+    for (;;) {
+      r.fields.push_back(i_ < s_.size() && s_[i_] == '"' ? quoted() : plain());
+      if (i_ < s_.size() && s_[i_] == ',') {
+        ++i_;
+        continue;
+      }
+      if (i_ < s_.size()) {
+        if (!at_newline()) throw fail("a lone carriage return");
+        newline();
+      }
+      return r;
+    }
+  }
+
+  std::string plain() {
+    std::string f;
+    while (!at_field_end()) {
+      if (s_[i_] == '"') throw fail("a quote inside an unquoted field");
+      f += s_[i_++];
+    }
+    return f;
+  }
+
+  std::string quoted() {
+    std::string f;
+    for (++i_;; ++i_) {
+      if (i_ >= s_.size()) throw fail("a quoted field is not closed");
+      if (s_[i_] == '"' && i_ + 1 < s_.size() && s_[i_ + 1] == '"') {
+        f += '"';
+        ++i_;
+        continue;
+      }
+      if (s_[i_] == '"') break;
+      if (s_[i_] == '\n') ++line_;
+      f += s_[i_];
+    }
+    ++i_;
+    if (!at_field_end()) throw fail("a character after the closing quote of a field");
+    return f;
+  }
+
+  const std::string& s_;
+  std::string file_;
+  std::size_t i_ = 0, line_ = 1;
+};
+
+std::vector<Record> parse_csv(const std::string& text, const std::string& file) { return CsvReader(text, file).records(); }
 
 std::string read_text(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -615,18 +639,9 @@ class TableLock {
 // ---------------------------------------------------------------------------------------
 // Reading a table.
 
-// The layout a header and its sidecar describe: the axes are the columns between seed and
-// config_digest (their keys and units from the sidecar), the cycles and branch samples are
-// counted. Throws TableError when the header is not one table_columns() writes.
-TableLayout infer_layout(const std::vector<std::string>& header, const std::vector<Record>& sidecar,
-                         const fs::path& file, const fs::path& side) {
-  const auto not_ours = [&](std::size_t col, const std::string& expected) {
-    return TableError(file.string() + ":1: column " + std::to_string(col + 1) + " is '" +
-                      (col < header.size() ? header[col] : std::string("(none)")) + "' where this " + kProducer +
-                      " writes '" + expected +
-                      "': the table was written by another version of the analyzer or for another design; write this "
-                      "sweep's rows into another file (--results FILE)");
-  };
+// The sidecar must describe exactly the table's columns, in order.
+void check_sidecar(const std::vector<std::string>& header, const std::vector<Record>& sidecar, const fs::path& file,
+                   const fs::path& side) {
   if (sidecar.empty() || sidecar.front().fields != std::vector<std::string>{"column", "unit", "description"})
     throw TableError(side.string() + ":1: expected the header column,unit,description (the sidecar of " + file.string() + ")");
   if (sidecar.size() - 1 != header.size())
@@ -637,23 +652,47 @@ TableLayout infer_layout(const std::vector<std::string>& header, const std::vect
       throw TableError(side.string() + ":" + std::to_string(sidecar[k + 1].line) + ": describes column '" +
                        (sidecar[k + 1].fields.empty() ? std::string() : sidecar[k + 1].fields[0]) + "', column " +
                        std::to_string(k + 1) + " of " + file.string() + " is '" + header[k] + "'");
+}
+
+TableError not_this_header(const std::vector<std::string>& header, std::size_t col, const std::string& expected,
+                           const fs::path& file) {
+  return TableError(file.string() + ":1: column " + std::to_string(col + 1) + " is '" +
+                    (col < header.size() ? header[col] : std::string("(none)")) + "' where this " + kProducer +
+                    " writes '" + expected +
+                    "': the table was written by another version of the analyzer or for another design; write this "
+                    "sweep's rows into another file (--results FILE)");
+}
+
+// The layout a header and its sidecar describe, if any: the axes are the columns between seed
+// and config_digest (their keys and units from the sidecar), the cycles and the branch samples
+// are counted. Whether it is one this binary writes is checked_header's question.
+TableLayout layout_of_header(const std::vector<std::string>& header, const std::vector<Record>& sidecar,
+                             const fs::path& file) {
+  const std::vector<std::string> lead = {"point", "index", "seed"};
+  for (std::size_t k = 0; k < lead.size(); ++k)
+    if (k >= header.size() || header[k] != lead[k]) throw not_this_header(header, k, lead[k], file);
   TableLayout layout;
-  if (header.size() < 3 || header[0] != "point" || header[1] != "index" || header[2] != "seed")
-    throw not_ours(header.empty() || header[0] != "point" ? 0 : header[1] != "index" ? 1 : 2,
-                   header.empty() || header[0] != "point" ? "point" : header[1] != "index" ? "index" : "seed");
-  std::size_t k = 3;
-  for (; k < header.size() && header[k] != "config_digest"; ++k) {
+  for (std::size_t k = lead.size(); k < header.size() && header[k] != "config_digest"; ++k) {
     const std::string& description = sidecar[k + 1].fields[2];
-    if (description.rfind(kAxisPrefix, 0) != 0) throw not_ours(k, "config_digest");
+    if (description.rfind(kAxisPrefix, 0) != 0) throw not_this_header(header, k, "config_digest", file);
     const std::string key = description.substr(kAxisPrefix.size(), description.find(':') - kAxisPrefix.size());
     layout.axes.push_back({header[k], key, sidecar[k + 1].fields[1]});
   }
   layout.cycles = static_cast<std::int64_t>(count_prefixed(header, "per_cycle.loop_distance."));
   layout.branch_samples = static_cast<std::int64_t>(count_prefixed(header, "loading_branch.K."));
+  return layout;
+}
+
+// The table's layout, after checking that its header and the sidecar's units are exactly
+// what table_columns() writes for it. Throws TableError naming the file and line otherwise.
+TableLayout checked_header(const std::vector<std::string>& header, const std::vector<Record>& sidecar,
+                           const fs::path& file, const fs::path& side) {
+  check_sidecar(header, sidecar, file, side);
+  const TableLayout layout = layout_of_header(header, sidecar, file);
   const std::vector<ColumnInfo> expected = table_columns(layout);
   for (std::size_t c = 0; c < std::max(expected.size(), header.size()); ++c) {
-    if (c >= expected.size()) throw not_ours(c, "(no column: the row ends)");
-    if (c >= header.size() || header[c] != expected[c].name) throw not_ours(c, expected[c].name);
+    if (c >= expected.size()) throw not_this_header(header, c, "(no column: the row ends)", file);
+    if (c >= header.size() || header[c] != expected[c].name) throw not_this_header(header, c, expected[c].name, file);
     if (sidecar[c + 1].fields[1] != expected[c].unit)
       throw TableError(side.string() + ":" + std::to_string(sidecar[c + 1].line) + ": column '" + header[c] +
                        "' has the unit '" + sidecar[c + 1].fields[1] + "', this " + kProducer + " writes '" +
@@ -1089,7 +1128,7 @@ ResultsTable read_table_text(const fs::path& file, std::string* raw) {
   if (!fs::exists(side, ec))
     throw TableError(side.string() + ": missing: the table " + file.string() +
                      " is read with its units sidecar (keep the two files together)");
-  t.layout = infer_layout(t.header, parse_csv(read_text(side), side.string()), file, side);
+  t.layout = checked_header(t.header, parse_csv(read_text(side), side.string()), file, side);
   for (std::size_t c = 0; c < t.header.size(); ++c) t.column_index[t.header[c]] = c;
   const std::vector<ColumnInfo> columns = table_columns(t.layout);
   std::map<std::string, std::size_t> seen;
@@ -1159,97 +1198,133 @@ Appended append_row(const fs::path& file, const TableLayout& layout, const Row& 
   return Appended::Added;
 }
 
-RunAnalysis report_from_row(const ResultsTable& t, std::size_t r) {
-  const auto fail = [&](const std::string& why) {
-    return TableError(t.file.string() + ":" + std::to_string(t.lines.at(r)) + ": " + why);
-  };
-  const auto value = [&](const std::string& column) {
-    const auto c = t.column_index.find(column);
-    if (c == t.column_index.end()) throw fail("no column " + column);
+namespace {
+
+// One row's cells as numbers, by column name; a failure names the file and the row's line.
+class RowCells {
+ public:
+  RowCells(const ResultsTable& t, std::size_t r) : t_(t), r_(r) {}
+  double operator()(const std::string& column) const {
+    const auto c = t_.column_index.find(column);
+    if (c == t_.column_index.end()) throw fail("no column " + column);
     double v = kNaN;
-    if (!parse_number(t.rows[r][c->second], v)) throw fail("column " + column + ": not a number");
+    if (!parse_number(t_.rows[r_][c->second], v)) throw fail("column " + column + ": not a number");
     return v;
-  };
-  RunAnalysis ra;
-  ra.name = t.cell(r, "point");
-  ra.stationary = t.cell(r, "stationary") == "1";
-  Report& rep = ra.report;
+  }
+  const TableLayout& layout() const { return t_.layout; }
+
+ private:
+  TableError fail(const std::string& why) const {
+    return TableError(t_.file.string() + ":" + std::to_string(t_.lines.at(r_)) + ": " + why);
+  }
+  const ResultsTable& t_;
+  std::size_t r_;
+};
+
+void scalars_from_row(const RowCells& value, Report& rep) {
   for (const ScalarColumn& s : kScalars) {
     const double err = s.has_error ? value(scalar_column(s) + "_error") : -1;
     rep.scalar(s.section, s.name, value(scalar_column(s)), s.unit, s.meaning, std::isfinite(err) ? err : -1);
   }
+}
+
+// The common bins with contacts, each at its centre: aggregate() places it in the same bin.
+Table length_table_from_row(const RowCells& value) {
+  std::vector<double> centre, fn, count;
+  for (int b = 0; b < kLengthBins; ++b) {
+    const double c = value(length_column("count", b));
+    if (!(c > 0)) continue;
+    centre.push_back((b + 0.5) * kLengthBinWidth);
+    fn.push_back(value(length_column("fn_over_mean", b)));
+    count.push_back(c);
+  }
+  Table f;
+  f.add("l_over_2rav", "1", centre);
+  f.add("mean_l_over_2rav", "1", centre);
+  f.add("fn_over_mean", "1", fn);
+  f.add("count", "1", count);
+  return f;
+}
+
+// Every bin, as the run's own histogram has them (an empty one: count 0, NaN means); none at
+// all when the run had no such table (its counts are missing).
+std::optional<Table> orientation_table_from_row(const RowCells& value, const char* cls) {
+  std::vector<double> phi, fn, ft, count;
+  bool present = false;
+  for (int q = 0; q < kPhiBins; ++q) {
+    phi.push_back(phi_centre(q));
+    fn.push_back(value(phi_column(cls, "fn_over_mean", q)));
+    ft.push_back(value(phi_column(cls, "ft_over_mean", q)));
+    count.push_back(value(phi_column(cls, "count", q)));
+    present = present || !std::isnan(count.back());
+  }
+  if (!present) return std::nullopt;
+  Table o;
+  o.add("phi_deg", "deg", phi);
+  o.add("fn_over_mean", "1", fn);
+  o.add("ft_over_mean", "1", ft);
+  o.add("count", "1", count);
+  return o;
+}
+
+// The cycles the run had: those with any of their three cells present.
+Table cycles_table_from_row(const RowCells& value) {
+  const std::int64_t n = value.layout().cycles;
+  std::vector<double> cycle, distance, area, peak;
+  for (std::int64_t k = 1; k <= n; ++k) {
+    const double d = value(cycle_column("loop_distance", k, n));
+    const double a = value(cycle_column("loop_area", k, n));
+    const double p = value(cycle_column("sigma_yy_peak", k, n));
+    if (std::isnan(d) && std::isnan(a) && std::isnan(p)) continue;
+    cycle.push_back(static_cast<double>(k));
+    distance.push_back(d), area.push_back(a), peak.push_back(p);
+  }
+  Table h;
+  h.add("cycle", "1", cycle);
+  h.add("loop_area", "J/m^3", area);
+  h.add("sigma_yy_peak", "Pa", peak);
+  h.add("loop_distance", "1", distance);
+  return h;
+}
+
+// modulus/curves as far as k_at_stress reads it: the analysed cycle's loading branch (1).
+Table branch_table_from_row(const RowCells& value) {
+  const std::int64_t n = value.layout().branch_samples;
+  const double analysed = value("modulus.cycle");
+  std::vector<double> cycle, branch, sigma, K;
+  for (std::int64_t k = 0; k < n; ++k) {
+    const double s = value(sample_column("sigma_yy", k, n));
+    const double kk = value(sample_column("K", k, n));
+    if (std::isnan(s) && std::isnan(kk)) continue;
+    cycle.push_back(analysed), branch.push_back(1), sigma.push_back(s), K.push_back(kk);
+  }
+  Table m;
+  m.add("cycle", "1", cycle);
+  m.add("branch", "1", branch);
+  m.add("sigma_yy", "Pa", sigma);
+  m.add("K", "Pa", K);
+  return m;
+}
+
+}  // namespace
+
+RunAnalysis report_from_row(const ResultsTable& t, std::size_t r) {
+  const RowCells value(t, r);
+  RunAnalysis ra;
+  ra.name = t.cell(r, "point");
+  ra.stationary = t.cell(r, "stationary") == "1";
+  Report& rep = ra.report;
+  scalars_from_row(value, rep);
   rep.text("run", "point", ra.name);
   rep.text("run", "config_digest", t.cell(r, "config_digest"));
   rep.text("run", "analysed_checkpoint", "checkpoints/" + t.cell(r, "checkpoint"));
   rep.text("run", "checkpoint_digest", t.cell(r, "checkpoint_digest"));
   rep.text("run", "producer", t.cell(r, "producer"));
-  {
-    Table f;
-    std::vector<double> centre, fn, count;
-    for (int b = 0; b < kLengthBins; ++b) {
-      const double c = value(length_column("count", b));
-      if (!(c > 0)) continue;
-      centre.push_back((b + 0.5) * kLengthBinWidth);
-      fn.push_back(value(length_column("fn_over_mean", b)));
-      count.push_back(c);
-    }
-    f.add("l_over_2rav", "1", centre);
-    f.add("mean_l_over_2rav", "1", centre);
-    f.add("fn_over_mean", "1", fn);
-    f.add("count", "1", count);
-    rep.tables["network/fn_by_length"] = std::move(f);
-  }
-  for (const char* cls : {"long", "short"}) {
-    Table o;
-    std::vector<double> phi, fn, ft, count;
-    bool present = false;
-    for (int q = 0; q < kPhiBins; ++q) {
-      phi.push_back(phi_centre(q));
-      fn.push_back(value(phi_column(cls, "fn_over_mean", q)));
-      ft.push_back(value(phi_column(cls, "ft_over_mean", q)));
-      count.push_back(value(phi_column(cls, "count", q)));
-      present = present || !std::isnan(count.back());
-    }
-    if (!present) continue;
-    o.add("phi_deg", "deg", phi);
-    o.add("fn_over_mean", "1", fn);
-    o.add("ft_over_mean", "1", ft);
-    o.add("count", "1", count);
-    rep.tables[std::string("orientation/") + cls] = std::move(o);
-  }
-  {
-    Table h;
-    std::vector<double> cycle, distance, area, peak;
-    for (std::int64_t k = 1; k <= t.layout.cycles; ++k) {
-      const double d = value(cycle_column("loop_distance", k, t.layout.cycles));
-      const double a = value(cycle_column("loop_area", k, t.layout.cycles));
-      const double p = value(cycle_column("sigma_yy_peak", k, t.layout.cycles));
-      if (std::isnan(d) && std::isnan(a) && std::isnan(p)) continue;
-      cycle.push_back(static_cast<double>(k));
-      distance.push_back(d), area.push_back(a), peak.push_back(p);
-    }
-    h.add("cycle", "1", cycle);
-    h.add("loop_area", "J/m^3", area);
-    h.add("sigma_yy_peak", "Pa", peak);
-    h.add("loop_distance", "1", distance);
-    rep.tables["hysteresis/cycles"] = std::move(h);
-  }
-  {
-    Table m;
-    std::vector<double> cycle, branch, sigma, K;
-    const double analysed = value("modulus.cycle");
-    for (std::int64_t k = 0; k < t.layout.branch_samples; ++k) {
-      const double s = value(sample_column("sigma_yy", k, t.layout.branch_samples));
-      const double kk = value(sample_column("K", k, t.layout.branch_samples));
-      if (std::isnan(s) && std::isnan(kk)) continue;
-      cycle.push_back(analysed), branch.push_back(1), sigma.push_back(s), K.push_back(kk);
-    }
-    m.add("cycle", "1", cycle);
-    m.add("branch", "1", branch);
-    m.add("sigma_yy", "Pa", sigma);
-    m.add("K", "Pa", K);
-    rep.tables["modulus/curves"] = std::move(m);
-  }
+  rep.tables["network/fn_by_length"] = length_table_from_row(value);
+  for (const char* cls : {"long", "short"})
+    if (auto o = orientation_table_from_row(value, cls)) rep.tables[std::string("orientation/") + cls] = std::move(*o);
+  rep.tables["hysteresis/cycles"] = cycles_table_from_row(value);
+  rep.tables["modulus/curves"] = branch_table_from_row(value);
   return ra;
 }
 

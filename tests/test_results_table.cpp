@@ -338,6 +338,21 @@ TEST(ResultsTable, SecondWriterWaitsForTheLock) {
   fs::remove_all(d);
 }
 
+TEST(ResultsTable, TextCellsWithCommasAndQuotesReadBack) {
+  const fs::path d = scratch("quoting");
+  const fs::path file = d / "results.csv";
+  const TableLayout layout{{{"method", "integrator.method", "-"}}, 3, 21};
+  Row row = synthetic_row(layout, "a");
+  row[column_of(layout, "method")] = "a, \"quoted\" value";
+  row[column_of(layout, "producer")] = "granular-solids 0.1.0, test";
+  ASSERT_EQ(append_row(file, layout, row), Appended::Added);
+  const ResultsTable t = read_table(file);
+  ASSERT_EQ(t.rows.size(), 1u);
+  EXPECT_EQ(t.rows[0], row);
+  EXPECT_EQ(t.layout, layout);
+  fs::remove_all(d);
+}
+
 TEST(ResultsTable, DuplicatePointIsNotAddedTwiceAndAnotherConfigurationIsRefused) {
   const fs::path d = scratch("duplicate");
   const fs::path file = d / "results.csv";
@@ -373,20 +388,29 @@ TEST(ResultsTable, HeaderOfAnotherLayoutAndMalformedRowsAreRefusedWithFileAndLin
     EXPECT_NE(std::string(e.what()).find("per_cycle."), std::string::npos) << e.what();
   }
   EXPECT_EQ(read_text(file), good);
-  // A header this binary does not write (a renamed column).
-  std::string renamed = good;
-  renamed.replace(renamed.find("modulus.K_peak,"), 15, "modulus.Kpeak,");
-  std::ofstream(file, std::ios::trunc) << renamed;
-  EXPECT_THROW(
-      {
-        try {
-          read_table(file);
-        } catch (const TableError& e) {
-          EXPECT_NE(std::string(e.what()).find("results-columns.csv"), std::string::npos) << e.what();
-          throw;
-        }
-      },
-      TableError);
+  // A table of another version (a scalar named otherwise, in the table and in its sidecar), and
+  // a sidecar that does not go with its table.
+  const std::string side = read_text(sidecar_path(file));
+  const auto renamed = [](std::string text) {
+    text.replace(text.find("modulus.K_peak,"), 15, "modulus.Kpeak,");
+    return text;
+  };
+  std::ofstream(file, std::ios::trunc) << renamed(good);
+  std::ofstream(sidecar_path(file), std::ios::trunc) << renamed(side);
+  try {
+    read_table(file);
+    ADD_FAILURE() << "a header of another version was accepted";
+  } catch (const TableError& e) {
+    EXPECT_NE(std::string(e.what()).find(file.string() + ":1: column "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'modulus.Kpeak' where this"), std::string::npos) << e.what();
+  }
+  std::ofstream(sidecar_path(file), std::ios::trunc) << side;
+  try {
+    read_table(file);
+    ADD_FAILURE() << "a sidecar of another table was accepted";
+  } catch (const TableError& e) {
+    EXPECT_NE(std::string(e.what()).find(sidecar_path(file).string() + ":"), std::string::npos) << e.what();
+  }
   // Malformed rows, each named by file and line: a cell that is not a number, "nan", a row of
   // the wrong length, a bad digest.
   const auto refused = [&](Row row, const std::string& what) {
