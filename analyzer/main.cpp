@@ -294,12 +294,24 @@ void print_points(const Report& ensemble) {
       if (pts.names[c] == n) return pts.columns[c];
     throw std::logic_error("no column " + n);
   };
-  std::printf("  delta    mu  runs  stat  K_peak[Pa] (+- sem)      K_at_stress[Pa]        Z       porosity  xi_av/Rav\n");
+  // "-" where a value is undefined (a single run has no standard error; a branch that never
+  // reaches the stress has no K there), as everywhere on the console.
+  const auto cell = [](double v, const char* format) {
+    char buf[32];
+    if (!std::isfinite(v)) return std::string("-");
+    std::snprintf(buf, sizeof buf, format, v);
+    return std::string(buf);
+  };
+  const auto with_sem = [&](double m, double e) {
+    return cell(m, "%.4g") + (std::isfinite(e) ? " (+- " + cell(e, "%.2g") + ")" : std::string());
+  };
+  std::printf("  delta    mu  runs  stat  K_peak[Pa] (+- sem)      K_at_stress[Pa] (+- sem)  Z       porosity  xi_av/Rav\n");
   for (std::size_t k = 0; k < pts.rows(); ++k)
-    std::printf("  %5.2f  %4.2f  %4.0f  %4.0f  %.4g (+- %-8.2g)  %.4g (+- %-8.2g)  %6.3f  %8.4f  %8.4f\n", col("delta")[k],
-                col("mu")[k], col("runs")[k], col("runs_stationary")[k], col("K_peak_mean")[k], col("K_peak_sem")[k],
-                col("K_at_stress_mean")[k], col("K_at_stress_sem")[k], col("Z_mean")[k], col("porosity_mean")[k],
-                col("xi_av_over_Rav_mean")[k]);
+    std::printf("  %5.2f  %4.2f  %4.0f  %4.0f  %-23s  %-24s  %-6s  %-8s  %-8s\n", col("delta")[k], col("mu")[k],
+                col("runs")[k], col("runs_stationary")[k], with_sem(col("K_peak_mean")[k], col("K_peak_sem")[k]).c_str(),
+                with_sem(col("K_at_stress_mean")[k], col("K_at_stress_sem")[k]).c_str(),
+                cell(col("Z_mean")[k], "%.3f").c_str(), cell(col("porosity_mean")[k], "%.4f").c_str(),
+                cell(col("xi_av_over_Rav_mean")[k], "%.4f").c_str());
 }
 
 // The ensemble of the table's rows into OUT (replaced atomically), with the figures.
