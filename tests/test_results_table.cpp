@@ -28,29 +28,15 @@
 #include "analyzer/output.hpp"
 #include "analyzer/results_table.hpp"
 #include "analyzer/run_data.hpp"
+#include "tests/shell_fixture.hpp"
 
 namespace fs = std::filesystem;
 using namespace gs::analysis;
 
 namespace {
 
-struct Result {
-  int code;
-  bool killed;
-  std::string output;
-};
-
-Result shell(const std::string& cmd) {
-  Result r{-1, false, {}};
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  while (std::fgets(buf.data(), buf.size(), p)) r.output += buf.data();
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.killed = WIFEXITED(status) && WEXITSTATUS(status) == 137;  // sh -c: 128 + SIGKILL
-  return r;
-}
+using gs::test::Result;
+using gs::test::shell;
 
 std::string sweep_bin() { return std::string(GS_BINARY_DIR) + "/sweep/granular-sweep"; }
 std::string analyze_bin() { return std::string(GS_BINARY_DIR) + "/analyzer/granular-analyze"; }

@@ -14,29 +14,14 @@
 
 #include "checkpoints/checkpoint.hpp"
 #include "checkpoints/journal.hpp"
+#include "tests/shell_fixture.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code;
-  bool killed;
-  std::string output;
-};
-
-Result shell(const std::string& cmd) {
-  Result r{-1, false, {}};
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  while (std::fgets(buf.data(), buf.size(), p)) r.output += buf.data();
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  // popen runs sh -c: a child killed by SIGKILL shows as exit 128 + 9.
-  r.killed = WIFEXITED(status) && WEXITSTATUS(status) == 137;
-  return r;
-}
+using gs::test::Result;
+using gs::test::shell;
 
 std::string sweep_bin() { return std::string(GS_BINARY_DIR) + "/sweep/granular-sweep"; }
 Result sweep(const std::string& args, const std::string& env = "") { return shell(env + " " + sweep_bin() + " " + args); }
