@@ -109,14 +109,16 @@ void print_summary(const Report& r, const RunData& run, const Cycle& chosen, std
   out << "run " << run.dir.string() << "  (run_id " << run.run_id << ", " << p.grains << " grains, delta "
       << sci(p.polydispersity) << ", mu " << sci(p.friction) << ", cycles " << run.cycles.front().cycle << ".."
       << run.cycles.back().cycle << ")\n";
+  // The run's own verdict first (by the criterion it ran with), then the loop distance, which
+  // the analyzer measures for any run.
+  out << "limit cycle:  " << r.texts.at("hysteresis").at("stationarity") << "\n";
   const Scalar lc = get("hysteresis", "limit_cycle");
-  out << "limit cycle:  ";
+  out << "loop distance: last " << sci(get("hysteresis", "last_loop_distance").value) << "; ";
   if (std::isnan(lc.value))
-    out << "not reached";
+    out << "not staying below " << sci(get("hysteresis", "tolerance").value) << "\n";
   else
-    out << "reached at cycle " << static_cast<long long>(lc.value);
-  out << " (loop distance < " << sci(get("hysteresis", "tolerance").value) << "; last loop distance "
-      << sci(get("hysteresis", "last_loop_distance").value) << ")\n";
+    out << "below " << sci(get("hysteresis", "tolerance").value) << " from cycle " << static_cast<long long>(lc.value)
+        << " on\n";
   out << "analysed cycle " << chosen.cycle << " (peak sigma_yy " << sci(get("modulus", "sigma_yy_peak").value) << " Pa):\n";
   out << "  K at the peak, Eq. (1), loading tangent:  " << with_error(get("modulus", "K_peak")) << " Pa"
       << "   (unloading " << sci(get("modulus", "K_peak_unloading").value) << " Pa)\n";
