@@ -373,13 +373,22 @@ class Driver {
 // A crash between writing a checkpoint and journaling it leaves a checkpoint the journal does
 // not name. On resume the journal gets what it missed, marked as recovered: the checkpoint's
 // adoption and, for a finished run, its end.
-void complete_journal(ckpt::Journal& journal, const std::string& name, const fs::path& file, const Restored& r) {
-  bool named = false, finished = false;
-  for (const auto& e : ckpt::read_journal(journal.path()).events) {
+struct JournalRecord {
+  bool named = false;     // an event closes checkpoint `name`
+  bool finished = false;  // a run_finished event
+};
+JournalRecord journal_record(const fs::path& journal, const std::string& name) {
+  JournalRecord j;
+  for (const auto& e : ckpt::read_journal(journal).events) {
     const ckpt::EventValue* cp = e.find("checkpoint");
-    if ((e.type == "compaction_done" || e.type == "cycle_completed") && cp && *cp == ckpt::EventValue(name)) named = true;
-    if (e.type == "run_finished") finished = true;
+    if ((e.type == "compaction_done" || e.type == "cycle_completed") && cp && *cp == ckpt::EventValue(name)) j.named = true;
+    if (e.type == "run_finished") j.finished = true;
   }
+  return j;
+}
+
+void complete_journal(ckpt::Journal& journal, const std::string& name, const fs::path& file, const Restored& r) {
+  const auto [named, finished] = journal_record(journal.path(), name);
   if (!named) {
     ckpt::Event a = make_event("checkpoint_adopted");
     a.with("checkpoint", name).with("cycle", r.protocol.cycle).with("step", r.system.step)
@@ -519,6 +528,15 @@ int resume_run(const fs::path& run_dir, const RunOptions& opt) {
   if (restored) {
     Restored& r = *restored;
     const std::string name = "checkpoints/" + from.filename().string();
+    // A finished run whose journal says so is left as it is: resuming it again writes nothing.
+    if (r.protocol.phase == Phase::Finished) {
+      const JournalRecord j = journal_record(driver.journal().path(), name);
+      if (j.named && j.finished) {
+        driver.view().line("run already finished (" + r.protocol.finish_reason + ") at cycle " +
+                           std::to_string(r.protocol.cycle) + ": nothing to do");
+        return 0;
+      }
+    }
     ckpt::Event e = make_event("run_resumed");
     e.with("checkpoint", name).with("cycle", r.protocol.cycle)
         .with("step", r.system.step).with("threads", static_cast<std::int64_t>(threads()));

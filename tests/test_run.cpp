@@ -94,6 +94,22 @@ TEST_F(RunTest, StoppedAndResumedRunEndsBitIdentical) {
   fs::remove_all(run);
 }
 
+// Resuming a finished run is safe to repeat: exit 0, and neither the journal nor any
+// checkpoint changes (the reference run is finished; its files are compared byte for byte).
+TEST_F(RunTest, ResumingAFinishedRunWritesNothing) {
+  const auto bytes = [](const fs::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  const fs::path journal = *reference_ / "journal.jsonl";
+  const std::string before = bytes(journal);
+  const auto digests = test::checkpoint_digests(*reference_);
+  ASSERT_EQ(resume_run(*reference_, quiet()), 0);
+  ASSERT_EQ(resume_run(*reference_, quiet()), 0);
+  EXPECT_EQ(bytes(journal), before);
+  EXPECT_EQ(test::checkpoint_digests(*reference_), digests);
+}
+
 TEST_F(RunTest, ResumeFromTheCompactionCheckpointEndsBitIdentical) {
   const fs::path run = test::fresh_dir("resumed0");
   ASSERT_EQ(run_new(test::small_run_config(), run, quiet(1, 0)), 0);  // stop after compaction
