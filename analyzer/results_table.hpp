@@ -17,6 +17,7 @@
 
 #include "analyzer/ensemble.hpp"
 #include "analyzer/report.hpp"
+#include "analyzer/results_schema.hpp"
 #include "analyzer/run_data.hpp"
 
 namespace gs::analysis {
@@ -27,42 +28,6 @@ class TableError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
-
-// One design axis: its column is named by the label (delta, mu, or the key's last part).
-struct AxisColumn {
-  std::string label;  // "delta"
-  std::string key;    // "packing.polydispersity"
-  std::string unit;   // the configuration key's unit ("1", "Pa", "-" for text)
-  bool operator==(const AxisColumn&) const = default;
-};
-
-// The design-dependent part of the header; the rest is fixed by this binary.
-struct TableLayout {
-  std::vector<AxisColumn> axes;    // in the design's axis order
-  std::int64_t cycles = 0;         // per_cycle.*.1..C: the design's largest loading.max_cycles
-  std::int64_t branch_samples = 0; // loading_branch.*.0..S-1: the largest samples_per_branch + 1
-  bool operator==(const TableLayout&) const = default;
-};
-
-// Fig. 3's common bins of l/2Rav: (b w, (b+1) w] for b = 0..kLengthBins-1, w = the ensemble's
-// default bin (EnsembleOptions::length_bin). They cover l <= 2 Rav (1 + delta) for every
-// delta < 1 (packing.polydispersity's range).
-inline constexpr int kLengthBins = 40;
-inline constexpr double kLengthBinWidth = 0.05;
-// Figs. 7-8: the orientation histograms' bins over (-90, 90] deg (analyze_run's default).
-inline constexpr int kPhiBins = 18;
-
-// What a column's cells hold; read_table refuses a cell that is not of its column's kind.
-enum class CellKind { Text, Integer, Number };
-
-struct ColumnInfo {
-  std::string name, unit, description;
-  CellKind kind = CellKind::Number;
-};
-
-// Every column this binary writes for `layout`, in order: identity and run facts, one per
-// axis, the analysis scalars (section.name, section.name_error), the curves.
-std::vector<ColumnInfo> table_columns(const TableLayout& layout);
 
 // The sidecar's text: "column,unit,description" and one line per column.
 std::string sidecar_text(const TableLayout& layout);
@@ -101,7 +66,7 @@ using Row = std::vector<std::string>;
 // The row of a finished run: its facts and its analysis (analyze_run at the last cycle).
 // Throws TableError when the analysis does not fit the layout (more cycles or samples than it
 // has columns), std::logic_error for a scalar this binary has no column for (a new scalar of
-// the analyzer must be added to the table's schema, analyzer/results_table.cpp).
+// the analyzer must be added to the table's schema, analyzer/results_schema.cpp).
 Row make_row(const TableLayout& layout, const RunFacts& facts, const Report& analysis);
 
 // The row of the finished run in `run_dir`: `facts` holds the point's identity (point, index,
