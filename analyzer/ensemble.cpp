@@ -13,18 +13,8 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double scalar(const Report& r, const std::string& section, const std::string& name) {
-  const auto a = r.scalars.find(section);
-  if (a == r.scalars.end()) return kNaN;
-  const auto b = a->second.find(name);
-  return b == a->second.end() ? kNaN : b->second.value;
-}
-
-const std::vector<double>* column(const Report& r, const std::string& table, const std::string& name) {
-  const auto t = r.tables.find(table);
-  if (t == r.tables.end()) return nullptr;
-  for (std::size_t c = 0; c < t->second.names.size(); ++c)
-    if (t->second.names[c] == name) return &t->second.columns[c];
-  return nullptr;
+  const Scalar* s = r.find_scalar(section, name);
+  return s ? s->value : kNaN;
 }
 
 // (delta, mu) of a run, rounded so that 0.3 from two runs' configurations is one key.
@@ -75,10 +65,10 @@ Stats stats(const std::vector<double>& values) {
 }
 
 double k_at_stress(const Report& r, double stress) {
-  const auto* cyc = column(r, "modulus/curves", "cycle");
-  const auto* br = column(r, "modulus/curves", "branch");
-  const auto* sig = column(r, "modulus/curves", "sigma_yy");
-  const auto* k = column(r, "modulus/curves", "K");
+  const auto* cyc = r.find_column("modulus/curves", "cycle");
+  const auto* br = r.find_column("modulus/curves", "branch");
+  const auto* sig = r.find_column("modulus/curves", "sigma_yy");
+  const auto* k = r.find_column("modulus/curves", "K");
   const double analysed = scalar(r, "modulus", "cycle");
   if (!cyc || !br || !sig || !k || !std::isfinite(stress)) return kNaN;
   std::vector<std::pair<double, double>> branch;  // (sigma, K) in sample order
@@ -280,9 +270,9 @@ Report aggregate(const std::vector<RunAnalysis>& runs, const EnsembleOptions& o)
       std::map<long, Pool> bins;
       for (const std::size_t r : members) {
         const Report& rep = runs[r].report;
-        const auto* l = column(rep, "network/fn_by_length", "mean_l_over_2rav");
-        const auto* f = column(rep, "network/fn_by_length", "fn_over_mean");
-        const auto* c = column(rep, "network/fn_by_length", "count");
+        const auto* l = rep.find_column("network/fn_by_length", "mean_l_over_2rav");
+        const auto* f = rep.find_column("network/fn_by_length", "fn_over_mean");
+        const auto* c = rep.find_column("network/fn_by_length", "count");
         if (!l || !f || !c) continue;
         std::map<long, std::pair<double, double>> mine;  // this run's sums per common bin
         for (std::size_t i = 0; i < l->size(); ++i) {
@@ -326,10 +316,10 @@ Report aggregate(const std::vector<RunAnalysis>& runs, const EnsembleOptions& o)
         std::map<double, std::pair<Pool, Pool>> bins;
         for (const std::size_t r : members) {
           const Report& rep = runs[r].report;
-          const auto* phi = column(rep, table, "phi_deg");
-          const auto* f = column(rep, table, "fn_over_mean");
-          const auto* g = column(rep, table, "ft_over_mean");
-          const auto* c = column(rep, table, "count");
+          const auto* phi = rep.find_column(table, "phi_deg");
+          const auto* f = rep.find_column(table, "fn_over_mean");
+          const auto* g = rep.find_column(table, "ft_over_mean");
+          const auto* c = rep.find_column(table, "count");
           if (!phi || !f || !g || !c) continue;
           for (std::size_t i = 0; i < phi->size(); ++i) {
             auto& [pn, pt] = bins[rounded((*phi)[i])];
@@ -373,10 +363,10 @@ Report aggregate(const std::vector<RunAnalysis>& runs, const EnsembleOptions& o)
       std::map<double, std::vector<std::vector<double>>> by_cycle;  // cycle -> [distance, area, peak] lists
       for (const std::size_t r : members) {
         const Report& rep = runs[r].report;
-        const auto* c = column(rep, "hysteresis/cycles", "cycle");
-        const auto* d = column(rep, "hysteresis/cycles", "loop_distance");
-        const auto* a = column(rep, "hysteresis/cycles", "loop_area");
-        const auto* p = column(rep, "hysteresis/cycles", "sigma_yy_peak");
+        const auto* c = rep.find_column("hysteresis/cycles", "cycle");
+        const auto* d = rep.find_column("hysteresis/cycles", "loop_distance");
+        const auto* a = rep.find_column("hysteresis/cycles", "loop_area");
+        const auto* p = rep.find_column("hysteresis/cycles", "sigma_yy_peak");
         if (!c || !d || !a || !p) continue;
         for (std::size_t i = 0; i < c->size(); ++i) {
           auto& v = by_cycle[(*c)[i]];

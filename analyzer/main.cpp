@@ -96,15 +96,8 @@ std::string with_error(const Scalar& s, int digits = 3) {
   return s.error >= 0 && std::isfinite(s.error) ? sci(s.value, digits) + " +- " + sci(s.error, 2) : sci(s.value, digits);
 }
 
-const Scalar* find(const Report& r, const std::string& sec, const std::string& name) {
-  const auto a = r.scalars.find(sec);
-  if (a == r.scalars.end()) return nullptr;
-  const auto b = a->second.find(name);
-  return b == a->second.end() ? nullptr : &b->second;
-}
-
 void print_summary(const Report& r, const RunData& run, const Cycle& chosen, std::ostream& out) {
-  const auto get = [&](const char* sec, const char* name) { return *find(r, sec, name); };
+  const auto get = [&](const char* sec, const char* name) { return *r.find_scalar(sec, name); };
   const RunParameters& p = run.parameters;
   out << "run " << run.dir.string() << "  (run_id " << run.run_id << ", " << p.grains << " grains, delta "
       << sci(p.polydispersity) << ", mu " << sci(p.friction) << ", cycles " << run.cycles.front().cycle << ".."
@@ -165,7 +158,7 @@ void print_summary(const Report& r, const RunData& run, const Cycle& chosen, std
     std::string text;
     for (const Headline& h : line) {
       if (!h.section) break;
-      const Scalar* s = find(r, h.section, h.name);
+      const Scalar* s = r.find_scalar(h.section, h.name);
       if (!s) continue;
       text += (text.empty() ? "" : "; ") + std::string(h.label) + " " + with_error(*s);
     }

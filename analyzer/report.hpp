@@ -46,6 +46,21 @@ struct Report {
   void text(const std::string& section, const std::string& name, std::string value) {
     texts[section][name] = std::move(value);
   }
+
+  // Lookups that a report may fail (a section or table the analysis did not write): nullptr.
+  const Scalar* find_scalar(const std::string& section, const std::string& name) const {
+    const auto a = scalars.find(section);
+    if (a == scalars.end()) return nullptr;
+    const auto b = a->second.find(name);
+    return b == a->second.end() ? nullptr : &b->second;
+  }
+  const std::vector<double>* find_column(const std::string& table, const std::string& name) const {
+    const auto t = tables.find(table);
+    if (t == tables.end()) return nullptr;
+    for (std::size_t c = 0; c < t->second.names.size(); ++c)
+      if (t->second.names[c] == name) return &t->second.columns[c];
+    return nullptr;
+  }
 };
 
 }  // namespace gs::analysis

@@ -389,21 +389,6 @@ void check_row(const std::vector<ColumnInfo>& columns, const Record& r, const fs
 // ---------------------------------------------------------------------------------------
 // Rows.
 
-const Scalar* find_scalar(const Report& r, const std::string& section, const std::string& name) {
-  const auto a = r.scalars.find(section);
-  if (a == r.scalars.end()) return nullptr;
-  const auto b = a->second.find(name);
-  return b == a->second.end() ? nullptr : &b->second;
-}
-
-const std::vector<double>* find_column(const Report& r, const std::string& table, const std::string& name) {
-  const auto t = r.tables.find(table);
-  if (t == r.tables.end()) return nullptr;
-  for (std::size_t c = 0; c < t->second.names.size(); ++c)
-    if (t->second.names[c] == name) return &t->second.columns[c];
-  return nullptr;
-}
-
 // A value as its cell: TOML strings without their quotes, floating-point numbers in the fewest
 // digits that read back to the same double (toml++ writes 0.3 as 0.29999999999999999),
 // integers and booleans as written.
@@ -430,7 +415,7 @@ void add_scalar_cells(const Report& a, Row& row) {
                                " that the results table has no column for: add it to kScalars in "
                                "analyzer/results_schema.cpp");
   for (const ScalarColumn& s : scalar_columns()) {
-    const Scalar* v = find_scalar(a, s.section, s.name);
+    const Scalar* v = a.find_scalar(s.section, s.name);
     row.push_back(v ? number(v->value, kScalarDigits) : "");
     if (s.has_error) row.push_back(v && v->error >= 0 ? number(v->error, kErrorDigits) : "");
   }
@@ -440,9 +425,9 @@ void add_scalar_cells(const Report& a, Row& row) {
 // their mean length, right-closed), so that the pooled values come out the same.
 void add_length_cells(const Report& a, Row& row) {
   std::vector<double> sum(kLengthBins, 0.0), count(kLengthBins, 0.0);
-  const auto* l = find_column(a, "network/fn_by_length", "mean_l_over_2rav");
-  const auto* f = find_column(a, "network/fn_by_length", "fn_over_mean");
-  const auto* c = find_column(a, "network/fn_by_length", "count");
+  const auto* l = a.find_column("network/fn_by_length", "mean_l_over_2rav");
+  const auto* f = a.find_column("network/fn_by_length", "fn_over_mean");
+  const auto* c = a.find_column("network/fn_by_length", "count");
   if (l && f && c)
     for (std::size_t i = 0; i < l->size(); ++i) {
       if (!((*c)[i] > 0) || !std::isfinite((*l)[i])) continue;
@@ -460,9 +445,9 @@ void add_length_cells(const Report& a, Row& row) {
 void add_orientation_cells(const Report& a, Row& row) {
   for (const char* cls : {"long", "short"}) {
     const std::string table = std::string("orientation/") + cls;
-    const auto* fn = find_column(a, table, "fn_over_mean");
-    const auto* ft = find_column(a, table, "ft_over_mean");
-    const auto* c = find_column(a, table, "count");
+    const auto* fn = a.find_column(table, "fn_over_mean");
+    const auto* ft = a.find_column(table, "ft_over_mean");
+    const auto* c = a.find_column(table, "count");
     const bool present = fn && ft && c;
     if (present && (fn->size() != kPhiBins || ft->size() != kPhiBins || c->size() != kPhiBins))
       throw std::logic_error(table + " has " + std::to_string(c->size()) + " bins, the results table " +
@@ -476,10 +461,10 @@ void add_orientation_cells(const Report& a, Row& row) {
 void add_cycle_cells(const TableLayout& layout, const Report& a, Row& row) {
   const std::size_t n = static_cast<std::size_t>(layout.cycles);
   std::vector<double> distance(n, kNaN), area(n, kNaN), peak(n, kNaN);
-  const auto* cyc = find_column(a, "hysteresis/cycles", "cycle");
-  const auto* d = find_column(a, "hysteresis/cycles", "loop_distance");
-  const auto* ar = find_column(a, "hysteresis/cycles", "loop_area");
-  const auto* p = find_column(a, "hysteresis/cycles", "sigma_yy_peak");
+  const auto* cyc = a.find_column("hysteresis/cycles", "cycle");
+  const auto* d = a.find_column("hysteresis/cycles", "loop_distance");
+  const auto* ar = a.find_column("hysteresis/cycles", "loop_area");
+  const auto* p = a.find_column("hysteresis/cycles", "sigma_yy_peak");
   if (cyc && d && ar && p)
     for (std::size_t i = 0; i < cyc->size(); ++i) {
       const double c = (*cyc)[i];
@@ -494,11 +479,11 @@ void add_cycle_cells(const TableLayout& layout, const Report& a, Row& row) {
 }
 
 void add_branch_cells(const TableLayout& layout, const Report& a, Row& row) {
-  const auto* cyc = find_column(a, "modulus/curves", "cycle");
-  const auto* br = find_column(a, "modulus/curves", "branch");
-  const auto* sig = find_column(a, "modulus/curves", "sigma_yy");
-  const auto* k = find_column(a, "modulus/curves", "K");
-  const Scalar* analysed = find_scalar(a, "modulus", "cycle");
+  const auto* cyc = a.find_column("modulus/curves", "cycle");
+  const auto* br = a.find_column("modulus/curves", "branch");
+  const auto* sig = a.find_column("modulus/curves", "sigma_yy");
+  const auto* k = a.find_column("modulus/curves", "K");
+  const Scalar* analysed = a.find_scalar("modulus", "cycle");
   std::vector<double> s, K;
   if (cyc && br && sig && k && analysed)
     for (std::size_t i = 0; i < cyc->size(); ++i)
