@@ -11,6 +11,7 @@
 #include "analyzer/orientation.hpp"
 #include "analyzer/packing.hpp"
 #include "checkpoints/checkpoint.hpp"
+#include "checkpoints/run_directory.hpp"
 #include "gs/version.hpp"
 
 namespace fs = std::filesystem;
@@ -63,9 +64,7 @@ const Cycle& choose_cycle(const RunData& run, const std::string& which) {
     n = -1;
   }
   if (n < 0) throw BadInput("--cycle " + which + ": expected a cycle number or 'last'");
-  char name[32];
-  std::snprintf(name, sizeof name, "cycle-%04lld.h5", static_cast<long long>(n));
-  const std::string file = (run.dir / "checkpoints" / name).string();
+  const std::string file = ckpt::checkpoint_path(run.dir, n).string();
   if (n == 0) throw BadInput("--cycle 0: " + file + " is the compaction, it has no loading cycle and no group /peak");
   for (const Cycle& c : run.cycles)
     if (c.cycle == n) return c;
@@ -101,7 +100,7 @@ Report analyze_run(const RunData& run, const Cycle& chosen, const AnalyzeOptions
   const auto d = c.root.find("state_digest");
   const std::string digest = d != c.root.end() && std::holds_alternative<std::string>(d->second)
                                  ? std::get<std::string>(d->second) : "";
-  report.text("run", "cache_key", analysis_cache_key("checkpoints/" + chosen.file.filename().string(), digest, o));
+  report.text("run", "cache_key", analysis_cache_key(std::string(ckpt::kCheckpointsDir) + "/" + chosen.file.filename().string(), digest, o));
   return report;
 }
 

@@ -32,6 +32,7 @@
 #include "analyzer/run_data.hpp"
 #include "checkpoints/journal.hpp"
 #include "checkpoints/checkpoint.hpp"
+#include "checkpoints/run_directory.hpp"
 #include "gs/version.hpp"
 
 namespace fs = std::filesystem;
@@ -172,20 +173,16 @@ void print_summary(const Report& r, const RunData& run, const Cycle& chosen, std
 
 // The newest checkpoint of RUN (what --cycle last analyses) and its verified state digest.
 std::pair<std::string, std::string> last_checkpoint(const fs::path& run) {
-  std::string best;
-  if (fs::is_directory(run / "checkpoints"))
-    for (const auto& e : fs::directory_iterator(run / "checkpoints")) {
-      const std::string n = e.path().filename().string();
-      if (n.size() == 13 && n.rfind("cycle-", 0) == 0 && e.path().extension() == ".h5" && n > best) best = n;
-    }
-  if (best.empty()) return {};
-  const gs::ckpt::Checkpoint c = gs::ckpt::read(run / "checkpoints" / best);
+  const auto listed = gs::ckpt::list_checkpoints(run);
+  if (listed.empty()) return {};
+  const gs::ckpt::Checkpoint c = gs::ckpt::read(listed.back().file);
   const auto d = c.root.find("state_digest");
-  return {"checkpoints/" + best, d == c.root.end() ? "" : std::get<std::string>(d->second)};
+  return {gs::ckpt::checkpoint_relative(listed.back().cycle),
+          d == c.root.end() ? "" : std::get<std::string>(d->second)};
 }
 
 bool finished(const fs::path& run) {
-  const fs::path j = run / "journal.jsonl";
+  const fs::path j = run / gs::ckpt::kJournalFile;
   if (!fs::exists(j)) return false;
   for (const auto& e : gs::ckpt::read_journal(j).events)
     if (e.type == "run_finished") return true;
@@ -237,11 +234,11 @@ void append_run(const fs::path& dir, const SweepManifest& m, const fs::path& man
     return;
   }
   if (const auto r = before.find(name)) {
-    const std::string digest = config_digest(read_file_text(dir / "run.toml"));
+    const std::string digest = config_digest(read_file_text(dir / gs::ckpt::kRunConfigFile));
     if (before.cell(*r, "config_digest") != digest)
       throw TableError(table.string() + ":" + std::to_string(before.lines[*r]) + ": point " + name +
                        " is recorded with config_digest " + before.cell(*r, "config_digest") + ", " +
-                       (dir / "run.toml").string() + " has " + digest +
+                       (dir / gs::ckpt::kRunConfigFile).string() + " has " + digest +
                        ": the table holds another run under this name; use another --results FILE");
     ++a.present;
     a.listing += name + "\tin the table\n";
@@ -259,7 +256,7 @@ void append_run(const fs::path& dir, const SweepManifest& m, const fs::path& man
                        " once; it records the layout and appends the finished runs itself");
     const RunData run = load_run(dir);
     if (run.run_id != point->second.run_id)
-      throw TableError((dir / "run.toml").string() + ": run_id " + run.run_id + ", the manifest's point " + name +
+      throw TableError((dir / gs::ckpt::kRunConfigFile).string() + ": run_id " + run.run_id + ", the manifest's point " + name +
                        " has " + point->second.run_id + ": the directory holds another configuration");
     RunFacts f;
     f.point = name;

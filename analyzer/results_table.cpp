@@ -20,6 +20,7 @@
 #include "checkpoints/durable.hpp"
 #include "checkpoints/fault.hpp"
 #include "checkpoints/journal.hpp"
+#include "checkpoints/run_directory.hpp"
 #include "gs/version.hpp"
 
 namespace fs = std::filesystem;
@@ -646,7 +647,7 @@ std::string config_digest(const std::string& config_toml) {
 }
 
 void read_run_facts(const fs::path& run_dir, RunFacts& f) {
-  const fs::path journal = run_dir / "journal.jsonl";
+  const fs::path journal = run_dir / ckpt::kJournalFile;
   if (!fs::exists(journal)) throw TableError(journal.string() + ": no journal: not a finished run");
   const ckpt::JournalRead j = ckpt::read_journal(journal);
   const auto text = [](const ckpt::Event& e, const char* key) -> std::string {
@@ -719,7 +720,7 @@ Row make_row(const TableLayout& layout, const RunFacts& f, const Report& a) {
 Row finished_run_row(const TableLayout& layout, const fs::path& run_dir, RunFacts f, const RunData& run,
                      const Report& a) {
   read_run_facts(run_dir, f);
-  const fs::path journal = run_dir / "journal.jsonl";
+  const fs::path journal = run_dir / ckpt::kJournalFile;
   if (run.cycles.empty() || run.cycles.back().file.filename() != f.checkpoint)
     throw TableError(journal.string() + ": run_finished names checkpoint " + f.checkpoint + ", the newest on disk is " +
                      (run.cycles.empty() ? std::string("none") : run.cycles.back().file.filename().string()));
@@ -730,7 +731,7 @@ Row finished_run_row(const TableLayout& layout, const fs::path& run_dir, RunFact
     if (const auto key = texts->second.find("cache_key"); key != texts->second.end())
       verified = key->second.substr(key->second.find(' ') + 1, 32);
   if (verified != f.checkpoint_digest)
-    throw TableError((run_dir / "checkpoints" / f.checkpoint).string() + ": the analysis read state digest '" + verified +
+    throw TableError((run_dir / ckpt::kCheckpointsDir / f.checkpoint).string() + ": the analysis read state digest '" + verified +
                      "', the journal recorded " + f.checkpoint_digest);
   return make_row(layout, f, a);
 }
@@ -954,7 +955,7 @@ RunAnalysis report_from_row(const ResultsTable& t, std::size_t r) {
   scalars_from_row(value, rep);
   rep.text("run", "point", ra.name);
   rep.text("run", "config_digest", t.cell(r, "config_digest"));
-  rep.text("run", "analysed_checkpoint", "checkpoints/" + t.cell(r, "checkpoint"));
+  rep.text("run", "analysed_checkpoint", std::string(ckpt::kCheckpointsDir) + "/" + t.cell(r, "checkpoint"));
   rep.text("run", "checkpoint_digest", t.cell(r, "checkpoint_digest"));
   rep.text("run", "producer", t.cell(r, "producer"));
   rep.tables["network/fn_by_length"] = length_table_from_row(value);

@@ -7,13 +7,13 @@
 #include <algorithm>
 #include <cstdio>
 #include <optional>
-#include <regex>
 #include <stdexcept>
 #include <system_error>
 
 #include <toml++/toml.h>
 
 #include "checkpoints/checkpoint.hpp"
+#include "checkpoints/run_directory.hpp"
 
 namespace gs::analysis {
 namespace {
@@ -190,44 +190,30 @@ std::string finish_reason(const ckpt::Checkpoint& c) {
   return std::get<std::string>(a->second);
 }
 
-struct Listed {
-  std::int64_t cycle;
-  fs::path file;
-};
-
-std::vector<Listed> list_checkpoints(const fs::path& run_dir) {
+std::vector<ckpt::ListedCheckpoint> listed_checkpoints(const fs::path& run_dir) {
   std::error_code ec;
   if (!fs::exists(run_dir, ec))
     throw std::invalid_argument("run directory " + run_dir.string() + ": does not exist");
   if (!fs::is_directory(run_dir, ec))
     throw std::invalid_argument("run directory " + run_dir.string() + ": not a directory");
-  const fs::path dir = run_dir / "checkpoints";
   const std::string expected = " (a run directory holds checkpoints/cycle-NNNN.h5, docs/CHECKPOINT.md)";
-  if (!fs::is_directory(dir, ec))
+  if (!fs::is_directory(run_dir / ckpt::kCheckpointsDir, ec))
     throw std::invalid_argument("run directory " + run_dir.string() + ": not a run: no checkpoints/" + expected);
-  static const std::regex name(R"(cycle-([0-9]{4,})\.h5)");
-  std::vector<Listed> out;
-  for (const auto& e : fs::directory_iterator(dir, ec)) {
-    std::smatch m;
-    const std::string base = e.path().filename().string();
-    if (std::regex_match(base, m, name)) out.push_back({std::stoll(m[1].str()), e.path()});
-  }
-  if (ec) throw std::invalid_argument("run directory " + dir.string() + ": cannot list: " + ec.message());
+  std::vector<ckpt::ListedCheckpoint> out = ckpt::list_checkpoints(run_dir);
   if (out.empty())
     throw std::invalid_argument("run directory " + run_dir.string() + ": not a run: no checkpoints/cycle-NNNN.h5" +
                                 expected);
-  std::sort(out.begin(), out.end(), [](const Listed& a, const Listed& b) { return a.cycle < b.cycle; });
   return out;
 }
 
 }  // namespace
 
 RunData load_run(const std::filesystem::path& run_dir) {
-  const std::vector<Listed> listed = list_checkpoints(run_dir);
+  const std::vector<ckpt::ListedCheckpoint> listed = listed_checkpoints(run_dir);
   RunData run;
   run.dir = run_dir;
   for (std::size_t n = 0; n < listed.size(); ++n) {
-    const Listed& l = listed[n];
+    const ckpt::ListedCheckpoint& l = listed[n];
     const ckpt::Checkpoint c = ckpt::read(l.file);  // names the file itself
     try {
       const std::int64_t cycle = root_as<std::int64_t>(c, "cycle", "int64");
@@ -247,9 +233,7 @@ RunData load_run(const std::filesystem::path& run_dir) {
                                 "foreign checkpoint: run_id " + run_id + " differs from " + run.run_id + " of " +
                                     listed.front().file.filename().string());
         if (cycle != listed[n - 1].cycle + 1) {
-          char missing[32];
-          std::snprintf(missing, sizeof missing, "cycle-%04lld.h5", static_cast<long long>(listed[n - 1].cycle + 1));
-          throw CheckpointError((l.file.parent_path() / missing).string(), "",
+          throw CheckpointError(ckpt::checkpoint_path(run_dir, listed[n - 1].cycle + 1).string(), "",
                                 "missing: the run's checkpoints jump from cycle " + std::to_string(listed[n - 1].cycle) +
                                     " to " + std::to_string(cycle));
         }

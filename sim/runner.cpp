@@ -20,6 +20,7 @@
 #include "checkpoints/fault.hpp"
 #include "checkpoints/journal.hpp"
 #include "checkpoints/persist.hpp"
+#include "checkpoints/run_directory.hpp"
 #include "gs/version.hpp"
 #include "sim/generate.hpp"
 #include "sim/lammps.hpp"
@@ -32,12 +33,6 @@ namespace fs = std::filesystem;
 namespace gs {
 
 namespace {
-
-std::string checkpoint_name(std::int64_t cycle) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "cycle-%04lld.h5", static_cast<long long>(cycle));
-  return buf;
-}
 
 std::string read_text(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -125,7 +120,7 @@ double number(const ckpt::Event& e, const char* key) {
 class Driver {
  public:
   Driver(const Config& cfg, const fs::path& dir, const RunInfo& info, const RunOptions& opt)
-      : cfg_(cfg), dir_(dir), info_(info), opt_(opt), journal_(dir / "journal.jsonl"),
+      : cfg_(cfg), dir_(dir), info_(info), opt_(opt), journal_(dir / ckpt::kJournalFile),
         view_(opt.progress, cfg.loading.max_cycles) {}
 
   ckpt::Journal& journal() { return journal_; }
@@ -161,7 +156,7 @@ class Driver {
         const std::int64_t cycle = proto.state().cycle;
         const bool finished = r.finished;
         const bool stop = opt_.stop_after_cycle >= 0 && cycle >= opt_.stop_after_cycle;
-        const std::string name = checkpoint_name(cycle);
+        const std::string name = ckpt::checkpoint_file_name(cycle);
         const auto persist0 = std::chrono::steady_clock::now();
         proto.state().rng_state = rng_state_;
         start_checkpoint(make_checkpoint(s, proto.state(), proto.record(), info_), std::move(r), name, s.step);
@@ -170,11 +165,11 @@ class Driver {
           if (const int rc = settle(); rc != 0) return rc;
           ckpt::Event fin = make_event("run_finished");
           fin.with("reason", proto.state().finish_reason).with("cycles", cycle).with("step", s.step)
-              .with("checkpoint", "checkpoints/" + name);
+              .with("checkpoint", std::string(ckpt::kCheckpointsDir) + "/" + name);
           with_timing(fin, proto, loop_start);
           journal_.append(fin);
           view_.line("finished: " + proto.state().finish_reason + " after cycle " + std::to_string(cycle) +
-                     "; checkpoints in " + (dir_ / "checkpoints").string());
+                     "; checkpoints in " + (dir_ / ckpt::kCheckpointsDir).string());
           return 0;
         }
         if (stop) {
@@ -200,7 +195,7 @@ class Driver {
       e.with("step", f.step).with("reason", std::string(f.what()));
       journal_.append(e);
       std::cerr << "granular-sim: run failed at step " << f.step << ": " << f.what()
-                << "\n  the last good checkpoint is kept in " << (dir_ / "checkpoints").string() << "\n";
+                << "\n  the last good checkpoint is kept in " << (dir_ / ckpt::kCheckpointsDir).string() << "\n";
       return 1;
     }
     return settle();
@@ -235,7 +230,7 @@ class Driver {
     pending_.emplace();
     pending_->report = std::move(r);
     pending_->name = name;
-    pending_->file = dir_ / "checkpoints" / name;
+    pending_->file = dir_ / ckpt::kCheckpointsDir / name;
     pending_->step = step;
     // Shared, so that this thread still holds the state if no writer thread can be started.
     auto state = std::make_shared<ckpt::Checkpoint>(std::move(c));
@@ -284,7 +279,7 @@ class Driver {
     background_seconds_ += o.receipt.seconds;
     if (ckpt::fault_point("checkpoint.renamed")) ckpt::die();
     ckpt::Event& main_event = boundary_event(p.report);
-    main_event.with("checkpoint", "checkpoints/" + p.name).with("digest", o.receipt.digest)
+    main_event.with("checkpoint", std::string(ckpt::kCheckpointsDir) + "/" + p.name).with("digest", o.receipt.digest)
         .with("write_seconds", o.receipt.write_seconds).with("bytes", o.receipt.bytes);
     for (auto& e : p.report.events) journal_.append(e);
     persist_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -326,7 +321,7 @@ class Driver {
       // The journal may sit on the same full disk: the message below still tells the user.
     }
     std::cerr << "granular-sim: run failed: " << what << "\n  the last good checkpoint is kept in "
-              << (dir_ / "checkpoints").string() << "; free space and run 'granular-sim resume " << dir_.string()
+              << (dir_ / ckpt::kCheckpointsDir).string() << "; free space and run 'granular-sim resume " << dir_.string()
               << "'\n";
     return 1;
   }
@@ -444,20 +439,35 @@ std::string format_duration(double seconds) {
 // failure path (exit 1, last checkpoint kept) instead of SIGXFSZ killing the process.
 void ignore_file_size_signal() { std::signal(SIGXFSZ, SIG_IGN); }
 
+// One writer per run directory: a second `run`, `resume` or sweep worker on it is bad usage
+// (exit 2) that names the holder and writes nothing.
+ckpt::WriterLock take_writer_lock(const fs::path& run_dir) {
+  try {
+    return ckpt::WriterLock::acquire(run_dir);
+  } catch (const ckpt::LockError& e) {
+    throw UsageError(e.what());
+  }
+}
+
 int run_new(const Config& cfg, const fs::path& run_dir, const RunOptions& opt) {
   ignore_file_size_signal();
-  if (fs::exists(run_dir) && !(fs::is_directory(run_dir) && fs::is_empty(run_dir)))
-    throw UsageError(run_dir.string() + ": exists and is not empty; choose a new --out or continue it with "
-                     "'granular-sim resume " + run_dir.string() + "'");
+  const auto refuse_existing = [&] {
+    if (!ckpt::holds_no_run(run_dir))
+      throw UsageError(run_dir.string() + ": exists and is not empty; choose a new --out or continue it with "
+                       "'granular-sim resume " + run_dir.string() + "'");
+  };
+  refuse_existing();
   set_threads(opt.threads);
   // Generate before touching the disk, so a packing that cannot be made leaves nothing behind.
   Rng rng(cfg.packing.seed);
   std::string source;
   Packing packing = initial_packing(cfg, rng, source);
 
-  fs::create_directories(run_dir / "checkpoints");
+  fs::create_directories(run_dir / ckpt::kCheckpointsDir);
+  const ckpt::WriterLock lock = take_writer_lock(run_dir);
+  refuse_existing();  // another `run --out` may have begun here between the first look and the lock
   const std::string toml = to_toml(cfg);
-  ckpt::write_text_durably(run_dir / "run.toml", toml);
+  ckpt::write_text_durably(run_dir / ckpt::kRunConfigFile, toml);
   const RunInfo info{toml, run_id_of(toml)};
   Driver driver(cfg, run_dir, info, opt);
   ckpt::Event started = make_event("run_started");
@@ -482,29 +492,22 @@ int run_new(const Config& cfg, const fs::path& run_dir, const RunOptions& opt) {
 
 int resume_run(const fs::path& run_dir, const RunOptions& opt) {
   ignore_file_size_signal();
-  const fs::path toml_file = run_dir / "run.toml";
+  const fs::path toml_file = run_dir / ckpt::kRunConfigFile;
   const std::string toml = read_text(toml_file);
   const Config cfg = parse_config(toml, toml_file.string());
   const RunInfo info{toml, run_id_of(toml)};
+  const ckpt::WriterLock lock = take_writer_lock(run_dir);
   set_threads(opt.threads);
   Driver driver(cfg, run_dir, info, opt);
 
   // The newest checkpoint that reads, verifies and belongs to this run; skipped ones are
   // journaled with the reason and kept (renamed) as evidence.
-  std::vector<std::pair<std::int64_t, fs::path>> found;
-  if (fs::is_directory(run_dir / "checkpoints"))
-    for (const auto& entry : fs::directory_iterator(run_dir / "checkpoints")) {
-      const std::string n = entry.path().filename().string();
-      long long k;
-      char tail[8];
-      if (std::sscanf(n.c_str(), "cycle-%lld.%3s", &k, tail) == 2 && std::string(tail) == "h5" &&
-          entry.path().extension() == ".h5")
-        found.emplace_back(k, entry.path());
-    }
-  std::sort(found.rbegin(), found.rend());
+  std::vector<ckpt::ListedCheckpoint> found = ckpt::list_checkpoints(run_dir);
+  std::reverse(found.begin(), found.end());
   std::optional<Restored> restored;
   fs::path from;
   for (const auto& [k, file] : found) {
+    (void)k;
     try {
       ckpt::Checkpoint c = ckpt::read(file);
       const auto id = c.root.find("run_id");
@@ -518,8 +521,8 @@ int resume_run(const fs::path& run_dir, const RunOptions& opt) {
       // Keep the evidence: the file is renamed, never overwritten by the cycle run again.
       const fs::path kept = set_aside(file);
       ckpt::Event skip = make_event("checkpoint_skipped");
-      skip.with("checkpoint", "checkpoints/" + file.filename().string()).with("reason", std::string(err.what()))
-          .with("kept_as", "checkpoints/" + kept.filename().string());
+      skip.with("checkpoint", std::string(ckpt::kCheckpointsDir) + "/" + file.filename().string()).with("reason", std::string(err.what()))
+          .with("kept_as", std::string(ckpt::kCheckpointsDir) + "/" + kept.filename().string());
       driver.journal().append(skip);
       std::cerr << "granular-sim: skipping " << file.string() << ": " << err.what() << " (kept as "
                 << kept.filename().string() << ")\n";
@@ -527,7 +530,7 @@ int resume_run(const fs::path& run_dir, const RunOptions& opt) {
   }
   if (restored) {
     Restored& r = *restored;
-    const std::string name = "checkpoints/" + from.filename().string();
+    const std::string name = std::string(ckpt::kCheckpointsDir) + "/" + from.filename().string();
     // A finished run whose journal says so is left as it is: resuming it again writes nothing.
     if (r.protocol.phase == Phase::Finished) {
       const JournalRecord j = journal_record(driver.journal().path(), name);

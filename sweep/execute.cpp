@@ -7,6 +7,7 @@
 #include "analyzer/analyze.hpp"
 #include "checkpoints/checkpoint.hpp"
 #include "checkpoints/journal.hpp"
+#include "checkpoints/run_directory.hpp"
 #include "sim/generate.hpp"
 #include "sim/runner.hpp"
 #include "sweep/progress.hpp"
@@ -27,27 +28,15 @@ const char* state_name(PointState s) {
   return "?";
 }
 
-namespace {
-
-// A directory run_new left when it died between making checkpoints/ and writing run.toml.
-bool only_empty_checkpoints_dir(const fs::path& dir) {
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().filename() != "checkpoints" || !fs::is_directory(e.path()) || !fs::is_empty(e.path())) return false;
-  return true;
-}
-
-}  // namespace
-
 PointStatus point_status(const fs::path& run_dir, const Point& p) {
   PointStatus st;
   std::error_code ec;
-  if (!fs::exists(run_dir, ec) || (fs::is_directory(run_dir, ec) && fs::is_empty(run_dir, ec))) return st;
+  // Nothing yet, or a run that died (or is starting) before writing run.toml.
+  if (ckpt::holds_no_run(run_dir)) return st;
   if (!fs::is_directory(run_dir, ec)) throw SweepError(run_dir.string() + ": exists and is not a run directory");
-  const fs::path toml = run_dir / "run.toml";
-  if (!fs::exists(toml, ec)) {
-    if (only_empty_checkpoints_dir(run_dir)) return st;  // died before run.toml: start afresh
+  const fs::path toml = run_dir / ckpt::kRunConfigFile;
+  if (!fs::exists(toml, ec))
     throw SweepError(run_dir.string() + ": not a run directory (no run.toml) but not empty; move it away");
-  }
   {
     std::ifstream in(toml, std::ios::binary);
     std::ostringstream os;
@@ -58,7 +47,7 @@ PointStatus point_status(const fs::path& run_dir, const Point& p) {
                        p.name + ") of the sweep; the directory belongs to another design: choose a new --out");
   }
   st.state = PointState::Partial;
-  const fs::path journal = run_dir / "journal.jsonl";
+  const fs::path journal = run_dir / ckpt::kJournalFile;
   if (!fs::exists(journal, ec)) return st;
   bool failed_last = false;
   for (const ckpt::Event& e : ckpt::read_journal(journal).events) {
@@ -82,8 +71,9 @@ int compute(const Point& p, const fs::path& run, PointState before, const ExecOp
   RunOptions ro;
   ro.threads = opt.threads;
   ro.progress = opt.verbose;
+  // The runner takes the run directory's writer lock: a point another sweep is computing
+  // right now is refused (UsageError naming the holder), never run twice at once.
   if (before != PointState::Absent) return resume_run(run, ro);
-  if (fs::exists(run)) fs::remove_all(run);  // empty, or only an empty checkpoints/
   fs::create_directories(run.parent_path());
   return run_new(p.config, run, ro);
 }
@@ -110,7 +100,7 @@ PointResult run_point(const Design& d, const Point& p, const fs::path& dir, cons
       r.computed = true;
       r.code = compute(p, run, before.state, opt);
       r.after = point_status(run, p);
-      if (r.code != 0) r.message = "the run failed (journal: " + (run / "journal.jsonl").string() + ")";
+      if (r.code != 0) r.message = "the run failed (journal: " + (run / ckpt::kJournalFile).string() + ")";
     }
     if (r.code == 0 && r.after.state == PointState::Finished)
       r.row = record_run(d, p, dir, opt.results) == analysis::Appended::Added ? RowOutcome::Appended

@@ -11,6 +11,7 @@
 #include <map>
 #include <thread>
 
+#include "checkpoints/run_directory.hpp"
 #include "sweep/progress.hpp"
 #include "sweep/results.hpp"
 
@@ -92,7 +93,7 @@ int coordinator(const Design& d, const fs::path& dir, const ExecOptions& opt, in
       } catch (const std::exception& e) {
         r.message = e.what();
       }
-      if (r.code != 0) r.message = "see the worker's message above and " + (point_dir(dir, p) / "journal.jsonl").string();
+      if (r.code != 0) r.message = "see the worker's message above and " + (point_dir(dir, p) / ckpt::kJournalFile).string();
       progress.finished(p, r, st.MPI_SOURCE);
       if (r.code == 2) worst = 2;
       else if (r.code != 0 && worst == 0) worst = 1;
