@@ -209,7 +209,13 @@ constexpr Parameter kParameters[] = {
     integer(GS_KEY(packing, seed), 0, kInt64Max, "-", "seed of the random placement"),
     text(GS_KEY(packing, file), {}, "-",
          "initial packing: \"\" = random placement, else a CSV file (x,y,r), a checkpoint (*.h5) "
-         "or a LAMMPS data file (*.data, *.lmp; atom_style sphere, its box as the box)"),
+         "or a LAMMPS data file (*.data, *.lmp; atom_style sphere, its box as the box); checked before "
+         "anything is written (\"Packings from files\" below)"),
+    real(GS_KEY(packing, max_initial_overlap), at_least(0), at_most(2), "1",
+         "packing.file: the largest overlap accepted between two grains, as a fraction of the smaller radius "
+         "of the pair, and between a grain and a wall, of its radius; grains at one centre are refused "
+         "whatever it is (0.25: this project's checkpoints reach 0.09)",
+         "<= safety.max_overlap"),
 
     text(GS_KEY(contact, law), kContactLaws, "-",
          "contact law: \"linear\" spring-dashpot (Table I), or \"hertz_mindlin\" (the sphere "
@@ -777,6 +783,14 @@ void check_contact_law(const Config& c, const std::string& file) {
                     "\" (the SUNDIALS integrators have the linear law's rate form only)");
 }
 
+// An initial overlap beyond safety.max_overlap would fail the run at its first check.
+void check_initial_overlap(const Config& c, const std::string& file) {
+  if (c.packing.max_initial_overlap <= c.safety.max_overlap) return;
+  throw ConfigError(file + ": packing.max_initial_overlap = " + number_text(c.packing.max_initial_overlap) +
+                    " exceeds safety.max_overlap = " + number_text(c.safety.max_overlap) +
+                    ", where a run fails: such a packing could not start");
+}
+
 void check_cycles(const Config& c, const std::string& file) {
   if (c.loading.min_cycles <= c.loading.max_cycles) return;
   throw ConfigError(file + ": loading.min_cycles = " + std::to_string(c.loading.min_cycles) +
@@ -790,6 +804,7 @@ void check_across_keys(const Config& c, const std::string& file) {
   check_integrator(c, file);
   check_contact_law(c, file);
   check_cycles(c, file);
+  check_initial_overlap(c, file);
 }
 
 // ------------------------------------------------------------------------------------------
@@ -871,7 +886,41 @@ constexpr std::string_view kMarkdownChecks =
     "`t_c = 4.63e-6 s`.\n"
     "- **Integrator available**: `integrator.method = \"arkode\"` or `\"cvode\"` needs a "
     "build with SUNDIALS (CMake option `GS_WITH_SUNDIALS`, on when SUNDIALS is found).\n"
-    "- **Cycles**: `loading.min_cycles <= loading.max_cycles`.\n";
+    "- **Cycles**: `loading.min_cycles <= loading.max_cycles`.\n"
+    "- **Initial overlap**: `packing.max_initial_overlap <= safety.max_overlap`, since a packing "
+    "overlapping more would fail the run at its first check.\n"
+    "\n"
+    "## Packings from files\n"
+    "\n"
+    "`packing.file` names a CSV of `x, y, r` [m] in the configured box (`W = packing.width Rav` "
+    "periodic in x, walls at `y = 0` and `packing.height Rav`), a checkpoint (`*.h5`: the grains and "
+    "walls of its `/state`) or a LAMMPS data file (`*.data`, `*.lmp`: its box; docs/LAMMPS.md). A CSV "
+    "line holds exactly three numbers, separated by commas or else by blanks; the first line may name "
+    "the three columns; `#` starts a comment. Each number is read whole (`0.02abc` is refused).\n"
+    "\n"
+    "Whatever the format, the packing is then checked, before anything is written (`granular-sim run` "
+    "and `granular-sim check CONFIG.toml` alike):\n"
+    "\n"
+    "- every coordinate and radius finite, every radius positive;\n"
+    "- every radius within `Rav [1 - delta, 1 + delta]` of `packing.mean_radius` and "
+    "`packing.polydispersity` (to a relative 1e-5, six printed digits), on which the time step and "
+    "every length in `Rav` rest; the message gives the values of the two keys that would match the "
+    "file;\n"
+    "- x wrapped into `[0, W)`: x is periodic, so a lattice whose last column sits at `x = W` starts at "
+    "`x = 0`;\n"
+    "- every centre strictly between the walls, and no grain through a wall by more than "
+    "`packing.max_initial_overlap` of its radius;\n"
+    "- the box wide enough for the periodic minimum image, `W >= 2 (2 r_max + neighbors.skin Rav)`;\n"
+    "- no two grains at one centre, and no two overlapping by more than `packing.max_initial_overlap` "
+    "of the smaller radius (the message names both grains, their lines and the overlap, and how many "
+    "pairs exceed it).\n"
+    "\n"
+    "A refused packing exits with code 2, a message `FILE:LINE: ...` (`FILE:/state/grains/x row K: "
+    "...` for a checkpoint) and no run directory, e.g. `packing.csv:7: column 2 (y): '0.02abc' is not "
+    "a number` or `packing.csv:9: grains 3 (line 5) and 7 (line 9) overlap by 0.31 of the smaller "
+    "radius (packing.max_initial_overlap = 0.25)`. The default 0.25 accepts this project's own "
+    "checkpoints, whose largest overlap is about 0.06 of the smaller radius after compaction and 0.09 "
+    "at the end of a cycle (1000 grains, delta 0 to 0.7, mu 0.1 to 0.5).\n";
 
 }  // namespace
 

@@ -23,7 +23,14 @@ struct Config {
     double height = 150.0;            // initial wall gap H in units of Rav
     double density = 2650.0;          // rho_g [kg/m^3] (Table I); disks of unit thickness
     std::uint64_t seed = 1;           // random placement
-    std::string file;                 // "" = random placement; else a CSV (x,y,r) or a checkpoint
+    std::string file;                 // "" = random placement; else a CSV (x,y,r), a checkpoint or a LAMMPS data file
+    // A packing.file is refused where two grains overlap by more than this x the smaller radius
+    // of the pair, or a grain a wall by more than this x its radius. The random placement
+    // overlaps nothing; this project's own checkpoints reach 0.06 after compaction and 0.09 at
+    // the end of a cycle (1000 grains, delta 0 to 0.7, mu 0.1 to 0.5; the overlaps follow the
+    // strain, not the stiffness). 0.25 accepts them 2.5 times over and stays a quarter of
+    // safety.max_overlap, where a run fails; an overlap of order one radius is a bad file.
+    double max_initial_overlap = 0.25;
     bool operator==(const Packing&) const = default;
   } packing;
   struct Contact {

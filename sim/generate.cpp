@@ -2,9 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <numeric>
 #include <sstream>
+#include <string_view>
+
+#include "sim/grain_grid.hpp"
+#include "sim/packing_input.hpp"
 
 namespace gs {
 
@@ -19,44 +24,6 @@ void Rng::set_state(const std::string& text) {
   is >> engine_;
   if (!is) throw std::invalid_argument("malformed random generator state");
 }
-
-namespace {
-
-// Uniform grid of cells of side >= 2 r_max: an overlap test looks at the 3x3 cells around.
-class PlacementGrid {
- public:
-  PlacementGrid(double width, double height, double cell)
-      : nx_(std::max(1, static_cast<int>(width / cell))), ny_(std::max(1, static_cast<int>(height / cell))),
-        cw_(width / nx_), ch_(height / ny_), width_(width), cells_(static_cast<std::size_t>(nx_) * ny_) {}
-
-  bool free(const Grains& g, double x, double y, double r) const {
-    const int cx = cell_x(x), cy = cell_y(y);
-    for (int dx = -1; dx <= 1; ++dx) {  // with nx < 3 a cell may be seen twice: harmless
-      const int xx = ((cx + dx) % nx_ + nx_) % nx_;
-      for (int yy = std::max(0, cy - 1); yy <= std::min(ny_ - 1, cy + 1); ++yy) {
-        for (std::int32_t k : cells_[xx + nx_ * yy]) {
-          double ddx = x - g.x[k];
-          if (ddx > 0.5 * width_) ddx -= width_;
-          if (ddx < -0.5 * width_) ddx += width_;
-          const double ddy = y - g.y[k];
-          const double rs = r + g.radius[k];
-          if (ddx * ddx + ddy * ddy < rs * rs) return false;
-        }
-      }
-    }
-    return true;
-  }
-  void insert(std::int32_t k, double x, double y) { cells_[cell_x(x) + nx_ * cell_y(y)].push_back(k); }
-
- private:
-  int cell_x(double x) const { return std::clamp(static_cast<int>(x / cw_), 0, nx_ - 1); }
-  int cell_y(double y) const { return std::clamp(static_cast<int>(y / ch_), 0, ny_ - 1); }
-  int nx_, ny_;
-  double cw_, ch_, width_;
-  std::vector<std::vector<std::int32_t>> cells_;
-};
-
-}  // namespace
 
 Packing random_packing(const Config& c, Rng& rng) {
   const double Rav = c.packing.mean_radius, delta = c.packing.polydispersity;
@@ -77,7 +44,7 @@ Packing random_packing(const Config& c, Rng& rng) {
   std::stable_sort(order.begin(), order.end(),
                    [&](std::int32_t a, std::int32_t b) { return g.radius[a] > g.radius[b]; });
   const double r_max = Rav * (1.0 + delta);
-  PlacementGrid grid(p.walls.width, p.walls.y_top, 2.0 * r_max);
+  GrainGrid grid(p.walls.width, 0.0, p.walls.y_top, 2.0 * r_max);
   constexpr int kAttempts = 1000000;
   for (std::int32_t k : order) {
     const double r = g.radius[k];
@@ -85,7 +52,11 @@ Packing random_packing(const Config& c, Rng& rng) {
     for (int a = 0; a < kAttempts && !placed; ++a) {
       const double x = rng.uniform() * p.walls.width;
       const double y = r + rng.uniform() * (p.walls.y_top - 2.0 * r);
-      if (grid.free(g, x, y, r)) {
+      const bool free = grid.for_each_near(g, x, y, [&](std::int32_t k2, double dx, double dy) {
+        const double rs = r + g.radius[k2];
+        return dx * dx + dy * dy >= rs * rs;
+      });
+      if (free) {
         g.x[k] = x;
         g.y[k] = y;
         grid.insert(k, x, y);
@@ -99,6 +70,38 @@ Packing random_packing(const Config& c, Rng& rng) {
   return p;
 }
 
+namespace {
+
+// The fields of a CSV line (its comment cut off): split at commas when it has one, else at
+// blanks; each trimmed. "0.1,,0.2" has an empty second field, "0.1,0.2," an empty third.
+std::vector<std::string> csv_fields(const std::string& line) {
+  std::vector<std::string> out;
+  if (line.find(',') == std::string::npos) {
+    std::istringstream is(line);
+    for (std::string w; is >> w;) out.push_back(w);
+    return out;
+  }
+  std::istringstream is(line);
+  for (std::string f; std::getline(is, f, ',');) {
+    const auto a = f.find_first_not_of(" \t"), b = f.find_last_not_of(" \t");
+    out.push_back(a == std::string::npos ? std::string() : f.substr(a, b - a + 1));
+  }
+  if (line.back() == ',') out.emplace_back();  // getline drops the empty last field
+  return out;
+}
+
+// A header names the columns: no field of it starts like a number or reads as one ("nan").
+bool is_header(const std::vector<std::string>& fields) {
+  return std::all_of(fields.begin(), fields.end(), [](const std::string& f) {
+    if (f.empty() || std::string_view("0123456789+-.").find(f[0]) != std::string_view::npos) return false;
+    char* end = nullptr;
+    std::strtod(f.c_str(), &end);
+    return !(end != f.c_str() && *end == '\0');
+  });
+}
+
+}  // namespace
+
 Packing read_csv_packing(const std::string& path, const Config& c) {
   std::ifstream in(path);
   if (!in) throw PackingError(path + ": cannot open packing file");
@@ -107,40 +110,41 @@ Packing read_csv_packing(const std::string& path, const Config& c) {
   p.walls.width = c.packing.width * Rav;
   p.walls.y_bottom = 0.0;
   p.walls.y_top = c.packing.height * Rav;
-  Grains& g = p.grains;
+  PackingOrigin& o = p.origin;
+  o.file = path;
+  o.box = "the configured box: packing.width x packing.height Rav";
   std::string line;
   std::vector<double> xs, ys, rs;
+  bool first = true;
   for (int lineno = 1; std::getline(in, line); ++lineno) {
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
-    std::replace(line.begin(), line.end(), ',', ' ');
-    std::istringstream ls(line);
-    double x, y, r;
-    if (!(ls >> x >> y >> r)) {
-      if (xs.empty() && std::isalpha(static_cast<unsigned char>(line[first]))) continue;  // header
-      throw PackingError(path + ":" + std::to_string(lineno) + ": expected three numbers x, y, r [m]");
-    }
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    line = line.substr(0, line.find('#'));
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
     const std::string where = path + ":" + std::to_string(lineno) + ": ";
-    if (!(r > 0.0) || !std::isfinite(x) || !std::isfinite(y))
-      throw PackingError(where + "radius must be positive and coordinates finite");
-    if (x < 0.0 || x >= p.walls.width)
-      throw PackingError(where + "x = " + std::to_string(x) + " outside [0, W) with W = packing.width * Rav = " +
-                         std::to_string(p.walls.width) + " m");
-    if (y - r < p.walls.y_bottom || y + r > p.walls.y_top)
-      throw PackingError(where + "grain crosses a wall (walls at y = 0 and packing.height * Rav = " +
-                         std::to_string(p.walls.y_top) + " m)");
-    xs.push_back(x);
-    ys.push_back(y);
-    rs.push_back(r);
+    const std::vector<std::string> f = csv_fields(line);
+    const bool header = first && is_header(f);
+    first = false;
+    if (f.size() != 3)
+      throw PackingError(where + std::to_string(f.size()) + (header ? " column names" : " columns") +
+                         ", expected 3: x, y, r [m]");
+    if (header) continue;
+    xs.push_back(parse_field(f[0], 1, "x", where));
+    ys.push_back(parse_field(f[1], 2, "y", where));
+    rs.push_back(parse_field(f[2], 3, "r", where));
+    o.place.push_back(lineno);
   }
-  if (xs.empty()) throw PackingError(path + ": no grains");
+  if (in.bad()) throw PackingError(path + ": cannot read packing file");
+  if (xs.empty()) throw PackingError(path + ": no grains (expected lines of x, y, r [m])");
+  Grains& g = p.grains;
   g.resize(xs.size());
   for (std::size_t k = 0; k < xs.size(); ++k) {
     g.id[k] = static_cast<std::int64_t>(k);
     g.x[k] = xs[k];
     g.y[k] = ys[k];
     g.radius[k] = rs[k];
+    o.number.push_back(static_cast<std::int64_t>(k));
   }
+  check_packing(p, c);
   return p;
 }
 

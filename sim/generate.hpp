@@ -4,6 +4,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "sim/config.hpp"
 #include "sim/state.hpp"
@@ -29,9 +30,21 @@ class PackingError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Where the grains of a packing read from a file stand in it, for the messages of the packing
+// check (sim/packing_input.hpp): "FILE:LINE: grain 3 ..." or "FILE:/state/grains row 3: ...".
+struct PackingOrigin {
+  std::string file;                   // packing.file; empty for a random packing
+  bool rows = false;                  // false: `place` holds lines of a text file; true: rows of /state/grains
+  std::string label = "grain";        // what the file calls a grain: "grain", or "atom" (LAMMPS)
+  std::vector<std::int64_t> number;   // per grain: its number in the file (CSV row from 0, atom ID, id)
+  std::vector<std::int64_t> place;    // per grain: its line (from 1) or its row of /state/grains
+  std::string box;                    // where the box comes from, e.g. "the file's xlo xhi ylo yhi"
+};
+
 struct Packing {
   Grains grains;  // id, x, y, radius set; dynamics zero
   Walls walls;
+  PackingOrigin origin;
 };
 
 // N radii uniform in [Rav(1-delta), Rav(1+delta)], placed one by one (largest first) at
@@ -39,8 +52,11 @@ struct Packing {
 // periodic in x, walls at y = 0 and y = height Rav.
 Packing random_packing(const Config& c, Rng& rng);
 
-// A CSV of x, y, r [m] (header line optional, '#' comments) in the configured box; every grain
-// must lie inside it and not overlap a wall. Errors name the file and the line.
+// A CSV of x, y, r [m] in the configured box (W = packing.width Rav periodic in x, walls at
+// y = 0 and packing.height Rav): exactly three columns, separated by commas or else by blanks,
+// each a whole number; an optional header line of three names as the first line; '#' starts a
+// comment. The packing is then checked as every packing from a file (check_packing,
+// sim/packing_input.hpp). Errors (PackingError, exit code 2) name the file and the line.
 Packing read_csv_packing(const std::string& path, const Config& c);
 
 // Rows in Z (Morton) order of square cells of side `cell` [m] (ties by id; ids unchanged):

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "checkpoints/checkpoint.hpp"
+#include "sim/packing_input.hpp"
 #include "sim/runner.hpp"
 #include "sim/snapshot.hpp"
 
@@ -345,22 +346,29 @@ Packing read_lammps_packing(const std::string& path, const Config& c) {
       if (!atoms_section) continue;
       const Line& l = lines[q];
       const auto w = words(l.text);
-      long long id, type;
-      double dia, rho, x, y, z;
-      if (!((w.size() == 7 || w.size() == 10) && integer(w[0], id) && integer(w[1], type) && number(w[2], dia) &&
-            number(w[3], rho) && number(w[4], x) && number(w[5], y) && number(w[6], z)))
-        throw PackingError(at(l.number) + "expected an atom of atom_style sphere: id type diameter density x y z "
-                           "[ix iy iz]");
-      if (id < 1) throw PackingError(at(l.number) + "atom ID must be positive");
-      if (!(dia > 0.0)) throw PackingError(at(l.number) + "diameter must be positive");
-      if (z != 0.0) throw PackingError(at(l.number) + "z = " + w[6] + ": a 2D packing needs z = 0");
-      if (x == hi[0]) x = lo[0];  // the periodic image of xhi is xlo
-      if (x < lo[0] || x >= hi[0])
-        throw PackingError(at(l.number) + "x = " + w[4] + " outside the periodic box [xlo, xhi) = [" +
-                           exact(lo[0]) + ", " + exact(hi[0]) + ")");
-      if (!(y > lo[1] && y < hi[1]))
-        throw PackingError(at(l.number) + "y = " + w[5] + ": the centre must lie between the walls ylo = " +
-                           exact(lo[1]) + " and yhi = " + exact(hi[1]));
+      const std::string where = at(l.number);
+      if (w.size() != 7 && w.size() != 10)
+        throw PackingError(where + std::to_string(w.size()) + " columns, expected an atom of atom_style sphere: "
+                           "id type diameter density x y z [ix iy iz] (7 or 10)");
+      // The integer columns: id, type and the image flags (parsed, then ignored: wrapped, x is
+      // the same place whatever image it is in).
+      static const std::pair<std::size_t, const char*> kIntegers[] = {
+          {0, "id"}, {1, "type"}, {7, "ix"}, {8, "iy"}, {9, "iz"}};
+      long long id = 0;
+      for (const auto& [col, column] : kIntegers) {
+        long long v;
+        if (col >= w.size()) break;
+        if (!integer(w[col], v))
+          throw PackingError(where + "column " + std::to_string(col + 1) + " (" + column + "): '" + w[col] +
+                             "' is not an integer");
+        if (col == 0) id = v;
+      }
+      const double dia = parse_field(w[2], 3, "diameter", where);
+      parse_field(w[3], 4, "density", where);  // ignored, but a number of the file
+      const double x = parse_field(w[4], 5, "x", where), y = parse_field(w[5], 6, "y", where);
+      const double z = parse_field(w[6], 7, "z", where);
+      if (id < 1) throw PackingError(where + "atom ID must be positive");
+      if (z != 0.0) throw PackingError(where + "z = " + w[6] + ": a 2D packing needs z = 0");
       read.push_back({id, x - lo[0], y, 0.5 * dia, l.number});
     }
     if (atoms_section) have_atoms = true;
@@ -373,28 +381,24 @@ Packing read_lammps_packing(const std::string& path, const Config& c) {
       throw PackingError(at(read[k].line) + "atom ID " + std::to_string(read[k].id) + " repeats line " +
                          std::to_string(read[k - 1].line));
 
-  // The minimum image convention holds only if no pair cutoff exceeds half the period
-  // (as config.cpp checks packing.width for a generated packing).
   const double width = hi[0] - lo[0];
-  double r_max = 0.0;
-  for (const Atom& a : read) r_max = std::max(r_max, a.r);
-  const double cutoff = 2.0 * r_max + c.neighbors.skin * c.packing.mean_radius;
-  if (width < 2.0 * cutoff)
-    throw PackingError(path + ": box width xhi - xlo = " + exact(width) +
-                       " m is too narrow for the periodic minimum image: it must be >= 2 (2 r_max + skin) = " +
-                       exact(2.0 * cutoff) + " m");
-
   Packing p;
   p.walls.width = width;
   p.walls.y_bottom = lo[1];
   p.walls.y_top = hi[1];
+  p.origin.file = path;
+  p.origin.label = "atom";
+  p.origin.box = "the file's box: xlo xhi, ylo yhi";
   p.grains.resize(read.size());
   for (std::size_t k = 0; k < read.size(); ++k) {
     p.grains.id[k] = static_cast<std::int64_t>(k);
     p.grains.x[k] = read[k].x;
     p.grains.y[k] = read[k].y;
     p.grains.radius[k] = read[k].r;
+    p.origin.number.push_back(read[k].id);
+    p.origin.place.push_back(read[k].line);
   }
+  check_packing(p, c);
   return p;
 }
 

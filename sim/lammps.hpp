@@ -46,10 +46,12 @@ std::string export_lammps(const std::string& checkpoint, const std::string& dir,
 
 // A LAMMPS data file (atom_style sphere: id type diameter density x y z [ix iy iz]) as a
 // starting packing. The box comes from the file: x periodic over [xlo, xhi) (shifted to start
-// at 0), the walls at y = ylo and y = yhi. Every centre must lie inside the box and z must be 0
-// (2D); grains may press on the walls (a compacted packing does). Rows are sorted by atom ID;
-// velocities and the density column are ignored (masses follow packing.density). Errors name
-// the file and the line (PackingError, exit code 2).
+// at 0, then wrapped as LAMMPS's read_data does), the walls at y = ylo and y = yhi. Every atom
+// line has 7 or 10 columns, each a whole number, and z = 0 (2D). Rows are sorted by atom ID;
+// velocities, image flags and the density column are ignored (masses follow packing.density).
+// The packing is then checked as every packing from a file (check_packing,
+// sim/packing_input.hpp: radii, walls, overlaps named by atom ID and line). Errors name the
+// file and the line (PackingError, exit code 2).
 Packing read_lammps_packing(const std::string& path, const Config& c);
 // Whether packing.file names a LAMMPS data file (extension .data or .lmp).
 bool is_lammps_data_file(const std::string& path);

@@ -14,6 +14,7 @@
 #include "sim/generate.hpp"
 #include "sim/integrator_compare.hpp"
 #include "sim/lammps.hpp"
+#include "sim/packing_input.hpp"
 #include "sim/runner.hpp"
 #include "sim/tile.hpp"
 
@@ -190,6 +191,8 @@ int main(int argc, char** argv) {
       }
       if (config_path.empty()) return fail_input("check: give CONFIG or --defaults");
       const gs::Config cfg = gs::load_config(config_path);
+      // The packing too, read and checked as a run would (exit 2 naming the file and line).
+      if (!cfg.packing.file.empty()) gs::read_packing_file(cfg);
       std::cout << (json ? gs::to_json(cfg) + "\n" : gs::to_toml(cfg));
       return 0;
     }

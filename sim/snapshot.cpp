@@ -10,6 +10,7 @@
 #include "gs/version.hpp"
 #include "sim/generate.hpp"
 #include "sim/measure.hpp"
+#include "sim/packing_input.hpp"
 
 namespace gs {
 
@@ -310,6 +311,19 @@ Packing packing_from_checkpoint(const ckpt::Checkpoint& c, const std::string& fi
   p.walls.width = wg.real("width", "/state/walls");
   p.walls.y_bottom = wg.real("y_bottom", "/state/walls");
   p.walls.y_top = wg.real("y_top", "/state/walls");
+  PackingOrigin& o = p.origin;
+  o.file = file;
+  o.rows = true;
+  o.box = "the box of /state/walls";
+  o.number.assign(p.grains.id.begin(), p.grains.id.end());
+  o.place.resize(n);
+  for (std::size_t k = 0; k < n; ++k) o.place[k] = static_cast<std::int64_t>(k);
+  return p;
+}
+
+Packing packing_from_checkpoint(const ckpt::Checkpoint& c, const std::string& file, const Config& cfg) {
+  Packing p = packing_from_checkpoint(c, file);
+  check_packing(p, cfg);
   return p;
 }
 

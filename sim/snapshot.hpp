@@ -30,9 +30,14 @@ Restored restore(const ckpt::Checkpoint& c, const Config& cfg, const std::string
 // instead of being copied (one copy of a large state in memory, not two).
 Restored restore(ckpt::Checkpoint&& c, const Config& cfg, const std::string& file);
 
-// Grains and walls of a checkpoint's /state as a starting packing (packing.file = *.h5).
+// Grains and walls of a checkpoint's /state as a starting packing (packing.file = *.h5):
+// /state/grains/id, x, y and radius of one length (else ckpt::CheckpointError naming the
+// dataset) and /state/walls' width, y_bottom and y_top, each grain's row recorded for the
+// messages. Only parsed: the three-argument form also checks it against the configuration
+// (check_packing, sim/packing_input.hpp), as read_packing_file does.
 struct Packing;
 Packing packing_from_checkpoint(const ckpt::Checkpoint& c, const std::string& file);
+Packing packing_from_checkpoint(const ckpt::Checkpoint& c, const std::string& file, const Config& cfg);
 
 std::string run_id_of(const std::string& config_toml);
 

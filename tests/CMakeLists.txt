@@ -36,6 +36,10 @@ endforeach()
 if(TARGET test_cli)
   add_dependencies(test_cli granular-sim)
 endif()
+# The packing-input tests run the simulator binary (run and check of a refused packing).
+if(TARGET test_packing_input)
+  add_dependencies(test_packing_input granular-sim)
+endif()
 # The analyzer's end-to-end test makes a run with the simulator, then analyses it.
 if(TARGET test_analyze_cli)
   add_dependencies(test_analyze_cli granular-analyze granular-sim)

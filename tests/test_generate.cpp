@@ -96,10 +96,9 @@ TEST(CsvPacking, ReadsXYRWithHeaderAndComments) {
 TEST(CsvPacking, BadLinesAreRefusedNamingFileAndLine) {
   const Config c = test::small_run_config();
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"x,y,r\n0.1,0.1\n", ":2: expected three numbers"},
-      {"0.1,0.1,-0.02\n", ":1: radius must be positive"},
-      {"0.5,0.1,0.02\n", ":1: x = "},                 // x beyond W = 0.4 m
-      {"0.1,0.01,0.02\n", ":1: grain crosses a wall"},  // y - r < 0
+      {"x,y,r\n0.1,0.1\n", ":2: 2 columns, expected 3: x, y, r [m]"},
+      {"0.1,0.1,-0.02\n", ":1: grain 0: radius = -0.02 m is not positive"},
+      {"0.1,0.01,0.02\n", ":1: grain 0 crosses the bottom wall y = 0 m by 0.5 of its radius"},  // y - r < 0
   };
   for (const auto& [text, expected] : cases) {
     const fs::path f = write_file("bad.csv", text);

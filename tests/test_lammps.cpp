@@ -118,7 +118,7 @@ TEST(LammpsExport, ScriptCarriesTheModelInLammpsUnits) {
 TEST(LammpsImport, ExportThenImportGivesTheSamePositionsAndRadii) {
   const Config c = test::small_run_config();
   System s = small_system(c);
-  s.walls.y_bottom = 0.01;  // walls away from y = 0, as after compaction
+  s.walls.y_bottom = -0.01;  // walls away from y = 0, as after compaction
   const LammpsFiles f = lammps_export(s, c, {}, "test");
   const fs::path file = write_file("round.data", f.data);
   const Packing p = read_lammps_packing(file.string(), c);
@@ -126,7 +126,7 @@ TEST(LammpsImport, ExportThenImportGivesTheSamePositionsAndRadii) {
   EXPECT_EQ(p.grains.y, s.grains.y);
   EXPECT_EQ(p.grains.radius, s.grains.radius);
   EXPECT_EQ(p.walls.width, s.walls.width);
-  EXPECT_EQ(p.walls.y_bottom, 0.01);
+  EXPECT_EQ(p.walls.y_bottom, -0.01);
   EXPECT_EQ(p.walls.y_top, s.walls.y_top);
   EXPECT_EQ(p.grains.id[5], 5);
   fs::remove(file);
@@ -151,10 +151,16 @@ TEST(LammpsImport, BadFilesAreRefusedNamingFileAndLine) {
   const std::string ok1 = "1 1 0.04 2650 0.1 0.1 0\n";
   const std::vector<std::pair<std::string, std::string>> cases = {
       {head + "Atoms # atomic\n\n1 1 0.1 0.1 0\n2 1 0.2 0.2 0\n", ":7: atom style 'atomic'"},
-      {head + "Atoms\n\n" + ok1 + "2 1 0.04 2650 0.2\n", ":10: expected an atom of atom_style sphere"},
-      {head + "Atoms\n\n" + ok1 + "2 1 -0.04 2650 0.2 0.2 0\n", ":10: diameter must be positive"},
-      {head + "Atoms\n\n" + ok1 + "2 1 0.04 2650 0.5 0.2 0\n", ":10: x = 0.5 outside the periodic box"},
-      {head + "Atoms\n\n" + ok1 + "2 1 0.04 2650 0.2 0.9 0\n", ":10: y = 0.9: the centre must lie between"},
+      {head + "Atoms\n\n" + ok1 + "2 1 0.04 2650 0.2\n", ":10: 5 columns, expected an atom of atom_style sphere"},
+      {head + "Atoms\n\n" + ok1 + "2 1 0.04 2650 0.2 0.2 0 0\n", ":10: 8 columns, expected"},
+      {head + "Atoms\n\n" + ok1 + "2 1 0.04 2650 0.2x 0.2 0\n", ":10: column 5 (x): '0.2x' is not a number"},
+      {head + "Atoms\n\n" + ok1 + "2 1 0.04 2650 0.2 inf 0\n", ":10: column 6 (y): 'inf' is not a finite number"},
+      {head + "Atoms\n\n" + ok1 + "2.0 1 0.04 2650 0.2 0.2 0\n", ":10: column 1 (id): '2.0' is not an integer"},
+      {head + "Atoms\n\n" + ok1 + "2 1 -0.04 2650 0.2 0.2 0\n", ":10: atom 2: radius = -0.02 m is not positive"},
+      {head + "Atoms\n\n" + ok1 + "2 1 0.04 2650 0.2 0.9 0\n", ":10: atom 2: its centre y = 0.9 m is not between"},
+      {head + "Atoms\n\n" + ok1 + "2 1 0.04 2650 0.5 0.1 0\n",  // x = 0.5 wraps to 0.1, onto atom 1
+       ":10: atoms 1 (line 9) and 2 (line 10) overlap by 2 of the smaller radius (packing.max_initial_overlap = "
+       "0.25); atom 2's x = 0.5 m was outside [0, W) = [0, 0.4) m and wrapped into it"},
       {head + "Atoms\n\n" + ok1 + "2 1 0.04 2650 0.2 0.2 0.3\n", ":10: z = 0.3: a 2D packing needs z = 0"},
       {head + "Atoms\n\n" + ok1 + "1 1 0.04 2650 0.2 0.2 0\n", ":10: atom ID 1 repeats line 9"},
       {head + "Atoms\n\n" + ok1, ": Atoms (line 7) has 1 entries, the header says 2 atoms"},
@@ -164,7 +170,7 @@ TEST(LammpsImport, BadFilesAreRefusedNamingFileAndLine) {
       {"title\n2 atoms\n0 0.4 xlo xhi\nnonsense here\n", ":4: unrecognised header line"},
       {"title\n0 0.4 xlo xhi\n0 0.8 ylo yhi\n\nAtoms\n\n", ": header has no 'N atoms' line"},
       {"title\n1 atoms\n0 0.1 xlo xhi\n0 0.8 ylo yhi\n\nAtoms\n\n1 1 0.06 2650 0.05 0.2 0\n",
-       ": box width xhi - xlo = 0.10000000000000001 m is too narrow"},
+       ": the box width W = 0.1 m (the file's box: xlo xhi, ylo yhi) is too narrow"},
   };
   for (const auto& [text, expected] : cases) {
     const fs::path f = write_file("bad.data", text);
