@@ -435,19 +435,29 @@ std::string format_duration(double seconds) {
   return buf;
 }
 
-// Past a file-size limit (ulimit -f) a write should fail with EFBIG and take the ordinary
-// failure path (exit 1, last checkpoint kept) instead of SIGXFSZ killing the process.
-void ignore_file_size_signal() { std::signal(SIGXFSZ, SIG_IGN); }
-
-// One writer per run directory: a second `run`, `resume` or sweep worker on it is bad usage
-// (exit 2) that names the holder and writes nothing.
-ckpt::WriterLock take_writer_lock(const fs::path& run_dir) {
+ckpt::WriterLock lock_run_directory(const fs::path& run_dir) {
   try {
     return ckpt::WriterLock::acquire(run_dir);
+  } catch (const ckpt::RunLocked& e) {
+    throw RunBusy(e.what());
   } catch (const ckpt::LockError& e) {
     throw UsageError(e.what());
   }
 }
+
+namespace {
+
+// Past a file-size limit (ulimit -f) a write should fail with EFBIG and take the ordinary
+// failure path (exit 1, last checkpoint kept) instead of SIGXFSZ killing the process.
+void ignore_file_size_signal() { std::signal(SIGXFSZ, SIG_IGN); }
+
+// A second `run`, `resume` or sweep worker on a run directory is refused here.
+std::optional<ckpt::WriterLock> take_writer_lock(const fs::path& run_dir, const RunOptions& opt) {
+  if (opt.writer_lock_held) return std::nullopt;
+  return lock_run_directory(run_dir);
+}
+
+}  // namespace
 
 int run_new(const Config& cfg, const fs::path& run_dir, const RunOptions& opt) {
   ignore_file_size_signal();
@@ -464,7 +474,7 @@ int run_new(const Config& cfg, const fs::path& run_dir, const RunOptions& opt) {
   Packing packing = initial_packing(cfg, rng, source);
 
   fs::create_directories(run_dir / ckpt::kCheckpointsDir);
-  const ckpt::WriterLock lock = take_writer_lock(run_dir);
+  const std::optional<ckpt::WriterLock> lock = take_writer_lock(run_dir, opt);
   refuse_existing();  // another `run --out` may have begun here between the first look and the lock
   const std::string toml = to_toml(cfg);
   ckpt::write_text_durably(run_dir / ckpt::kRunConfigFile, toml);
@@ -496,7 +506,7 @@ int resume_run(const fs::path& run_dir, const RunOptions& opt) {
   const std::string toml = read_text(toml_file);
   const Config cfg = parse_config(toml, toml_file.string());
   const RunInfo info{toml, run_id_of(toml)};
-  const ckpt::WriterLock lock = take_writer_lock(run_dir);
+  const std::optional<ckpt::WriterLock> lock = take_writer_lock(run_dir, opt);
   set_threads(opt.threads);
   Driver driver(cfg, run_dir, info, opt);
 

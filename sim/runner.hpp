@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "checkpoints/run_directory.hpp"
 #include "sim/config.hpp"
 
 namespace gs {
@@ -14,6 +15,7 @@ struct RunOptions {
   int threads = 1;
   std::int64_t stop_after_cycle = -1;  // --max-cycles: stop as if interrupted (< 0: never)
   bool progress = true;                // progress bar on a TTY, plain lines otherwise
+  bool writer_lock_held = false;       // the caller holds RUN's writer lock already (a sweep point)
 };
 
 // Bad usage of the run directory (exists already, not a run, ...): exit code 2.
@@ -21,6 +23,18 @@ class UsageError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// Another process holds the run directory's writer lock (checkpoints/run_directory.hpp): the
+// message names it. Bad usage too (exit 2); a sweep skips the point and goes on.
+class RunBusy : public UsageError {
+ public:
+  using UsageError::UsageError;
+};
+
+// RUN's writer lock, for a caller that writes the run through several calls (a sweep point
+// looks at its state, runs it and records it): RunBusy if another process holds it. run_new and
+// resume_run take it themselves unless RunOptions::writer_lock_held says the caller has it.
+ckpt::WriterLock lock_run_directory(const std::filesystem::path& run_dir);
 
 // Exit codes: 0 done (or stopped by --max-cycles), 1 run failure (last good checkpoint kept).
 // Bad input throws ConfigError / PackingError / UsageError / ckpt::CheckpointError (exit 2).

@@ -71,8 +71,7 @@ int compute(const Point& p, const fs::path& run, PointState before, const ExecOp
   RunOptions ro;
   ro.threads = opt.threads;
   ro.progress = opt.verbose;
-  // The runner takes the run directory's writer lock: a point another sweep is computing
-  // right now is refused (UsageError naming the holder), never run twice at once.
+  ro.writer_lock_held = true;
   if (before != PointState::Absent) return resume_run(run, ro);
   fs::create_directories(run.parent_path());
   return run_new(p.config, run, ro);
@@ -93,6 +92,10 @@ PointResult run_point(const Design& d, const Point& p, const fs::path& dir, cons
       r.after.finish_reason = it->second.finish_reason;
       return r;
     }
+    // One writer per point: its run directory's lock is held from the look at its state to
+    // its row, so a point another process is computing is skipped (RunBusy), never run twice.
+    fs::create_directories(run);
+    const ckpt::WriterLock lock = lock_run_directory(run);
     const PointStatus before = point_status(run, p);
     r.before = before.state;
     r.after = before;
@@ -109,6 +112,8 @@ PointResult run_point(const Design& d, const Point& p, const fs::path& dir, cons
     r.code = 2, r.message = e.what();
   } catch (const PackingError& e) {
     r.code = 2, r.message = e.what();
+  } catch (const RunBusy& e) {
+    r.code = 2, r.busy = true, r.computed = false, r.message = e.what();
   } catch (const UsageError& e) {
     r.code = 2, r.message = e.what();
   } catch (const SweepError& e) {

@@ -36,6 +36,7 @@ struct PointResult {
   int code = 0;                     // 0 done, 1 run failure, 2 bad input (also a table that refuses the row)
   double seconds = 0;               // wall time of this call (computation and analysis)
   bool computed = false;            // false when the point was already finished (skipped)
+  bool busy = false;                // another process is writing the point's run (code 2)
   RowOutcome row = RowOutcome::None;
   std::string message;              // for a failure: why
 };

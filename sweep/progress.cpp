@@ -55,6 +55,9 @@ void SweepProgress::finished(const Point& p, const PointResult& r, int worker) {
     what = r.before == PointState::Recorded ? "already finished, skipped (its row is in " + results_.string() + ")"
            : r.row == RowOutcome::Appended  ? "already finished, skipped; analysed" + row
                                             : "already finished, skipped" + row;
+  } else if (r.busy) {
+    ++busy_;
+    what = "being written by another process, skipped";
   } else if (!r.computed) {
     // Counted as done at the start (finished on disk, or in the table), it failed after all:
     // its row could not be written (a table that refuses it, a run that cannot be analysed).
@@ -71,7 +74,7 @@ void SweepProgress::finished(const Point& p, const PointResult& r, int worker) {
                                : "FAILED (exit " + std::to_string(r.code) + ")") +
            ", " + std::to_string(r.after.cycles) + " cycles" + row;
   }
-  const std::int64_t remaining = total_ - done_ - failed_;
+  const std::int64_t remaining = total_ - done_ - failed_ - busy_;
   std::string eta = "?";
   if (computed_ > 0) eta = format_duration(computed_seconds_ / static_cast<double>(computed_) * static_cast<double>(remaining) / workers_);
   if (remaining == 0) eta = "0s";
@@ -88,6 +91,10 @@ void SweepProgress::summary() {
   std::printf("sweep %s: %lld/%lld finished, %lld failed; %lld runs computed in %s wall (%s of run time)\n", d_.name.c_str(),
               static_cast<long long>(done_), static_cast<long long>(total_), static_cast<long long>(failed_),
               static_cast<long long>(computed_), format_duration(wall).c_str(), format_duration(computed_seconds_).c_str());
+  if (busy_ > 0)
+    std::printf("sweep %s: %lld %s being written by another process and not finished here; rerun the sweep once "
+                "it has ended\n",
+                d_.name.c_str(), static_cast<long long>(busy_), busy_ == 1 ? "point was" : "points were");
   std::fflush(stdout);
 }
 

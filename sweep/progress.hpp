@@ -25,7 +25,7 @@ class SweepProgress {
  private:
   const Design& d_;
   std::filesystem::path results_;
-  std::int64_t total_, done_ = 0, failed_ = 0, computed_ = 0;
+  std::int64_t total_, done_ = 0, failed_ = 0, busy_ = 0, computed_ = 0;
   double computed_seconds_ = 0;
   int workers_;
   std::chrono::steady_clock::time_point start_;

@@ -83,3 +83,8 @@ foreach(case loops_and_cycle_ticks fabric_rose)
   add_test(NAME plot_run.${case} COMMAND ${GS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_run.py ${case})
   set_tests_properties(plot_run.${case} PROPERTIES TIMEOUT 300 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
 endforeach()
+
+# One writer per run directory: runs the simulator and the analyzer beside a held lock.
+if(TARGET test_one_writer)
+  add_dependencies(test_one_writer granular-sim granular-analyze)
+endif()

@@ -2,18 +2,23 @@
 // sweep killed mid-way and rerun (nothing computed twice, the same digests as a sweep that
 // never stopped), the Slurm-array mode, and the MPI mode on 2 ranks when the build has MPI.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
+#include <thread>
 
 #include "checkpoints/checkpoint.hpp"
 #include "checkpoints/journal.hpp"
+#include "checkpoints/run_directory.hpp"
 #include "tests/shell_fixture.hpp"
 
 namespace fs = std::filesystem;
@@ -41,6 +46,39 @@ fs::path tiny_design(const fs::path& dir) {
                       "[compaction]\nwall_speed = 10.0\nrelax_max_time = 0.003\n"
                       "[loading]\ninertial_number = 1e-2\nsamples_per_branch = 20\nmax_cycles = 3\nmin_cycles = 3\n";
   return f;
+}
+
+// Four points of 60 grains cycled at I = 1e-3 (a few tenths of a second each): long enough
+// for two sweeps started together to meet on a point.
+fs::path four_point_design(const fs::path& dir, double inertial_number = 1e-3) {
+  const fs::path f = dir / "four.toml";
+  std::ofstream(f) << "[sweep]\nname = \"four\"\n[sweep.parameters]\n\"packing.polydispersity\" = [0.1, 0.3, 0.5, 0.7]\n"
+                      "[packing]\ngrains = 60\nwidth = 15.0\nheight = 30.0\n"
+                      "[compaction]\nwall_speed = 10.0\nrelax_max_time = 0.003\n"
+                      "[loading]\ninertial_number = "
+                   << inertial_number << "\nsamples_per_branch = 20\nmax_cycles = 3\nmin_cycles = 3\n";
+  return f;
+}
+
+std::string slurp(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+// Lines of DIR/results.csv that are rows (the header and blank lines left out).
+std::size_t table_rows(const fs::path& dir) {
+  std::istringstream in(slurp(dir / "results.csv"));
+  std::string line;
+  std::size_t n = 0;
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    if (header) header = false;
+    else ++n;
+  }
+  return n;
 }
 
 // run name -> cycle -> state digest
@@ -129,6 +167,12 @@ TEST(SweepCli, SlurmArrayTaskRunsOnePoint) {
   const Result c = sweep(design.string() + " --out " + (d / "s").string() + " --task-index 2");
   EXPECT_EQ(c.code, 2);
   EXPECT_NE(c.output.find("has 2 points"), std::string::npos) << c.output;
+  // The same array task again (a requeue after it ended) is a no-op.
+  const std::string journal = slurp(d / "s" / "runs" / "delta0.5_seed1" / "journal.jsonl");
+  const Result again = sweep(design.string() + " --out " + (d / "s").string(), "SLURM_ARRAY_TASK_ID=1");
+  EXPECT_EQ(again.code, 0) << again.output;
+  EXPECT_NE(again.output.find("nothing left to do"), std::string::npos) << again.output;
+  EXPECT_EQ(slurp(d / "s" / "runs" / "delta0.5_seed1" / "journal.jsonl"), journal);
   const Result st = sweep(design.string() + " --out " + (d / "s").string() + " --status");
   EXPECT_EQ(st.code, 0);
   EXPECT_NE(st.output.find("finished"), std::string::npos) << st.output;
@@ -179,3 +223,85 @@ TEST(SweepCli, AnalyzeSweepAppendsMissingRowsAndAggregatesTheTable) {
   EXPECT_NE(bad.output.find((d / "none").string()), std::string::npos) << bad.output;
   fs::remove_all(d);
 }
+
+TEST(SweepCli, TwoSweepsOnOneDirectoryNeverRunAPointTwice) {
+  const fs::path d = scratch("two-sweeps");
+  const fs::path design = four_point_design(d);
+  ASSERT_EQ(sweep(design.string() + " --out " + (d / "alone").string()).code, 0);
+  const std::string cmd = sweep_bin() + " " + design.string() + " --out " + (d / "s").string();
+  const Result both = shell("(" + cmd + " >" + (d / "a.log").string() + " 2>&1; echo A=$?) & (" + cmd + " >" +
+                            (d / "b.log").string() + " 2>&1; echo B=$?) & wait");
+  const std::string logs = both.output + slurp(d / "a.log") + slurp(d / "b.log");
+  // Each sweep finished what it could; a point the other was computing is skipped, named, and
+  // makes that sweep exit 2.
+  for (const char* who : {"A", "B"}) {
+    const bool ok = both.output.find(std::string(who) + "=0") != std::string::npos;
+    const bool refused = both.output.find(std::string(who) + "=2") != std::string::npos;
+    EXPECT_TRUE(ok || refused) << logs;
+    if (refused) EXPECT_NE(logs.find("being written by another process, skipped"), std::string::npos) << logs;
+  }
+  // Every point ran once, start to end: no resume, no event twice, one row each.
+  for (const auto& run : fs::directory_iterator(d / "s" / "runs")) {
+    const auto n = event_counts(run.path());
+    EXPECT_EQ(n.at("run_started"), 1) << run.path();
+    EXPECT_EQ(n.count("run_resumed"), 0u) << run.path();
+    EXPECT_EQ(n.at("cycle_completed"), 3) << run.path();
+    EXPECT_EQ(n.at("run_finished"), 1) << run.path();
+    EXPECT_FALSE(fs::exists(run.path() / gs::ckpt::kWriterLockFile)) << run.path();
+  }
+  EXPECT_EQ(table_rows(d / "s"), 4u) << slurp(d / "s" / "results.csv");
+  EXPECT_EQ(digests(d / "s"), digests(d / "alone"));
+  const Result third = sweep(design.string() + " --out " + (d / "s").string());
+  EXPECT_EQ(third.code, 0) << third.output;
+  EXPECT_NE(third.output.find("nothing left to do"), std::string::npos) << third.output;
+  fs::remove_all(d);
+}
+
+#ifdef GS_MPIEXEC
+TEST(SweepCli, AnMpiWorkerKilledMidRunStopsTheSweepAndARerunFinishesItBitIdentical) {
+  const fs::path d = scratch("mpi-kill");
+  const fs::path design = four_point_design(d, 3e-4);
+  ASSERT_EQ(sweep(design.string() + " --out " + (d / "alone").string()).code, 0);
+  const std::string mpirun = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 " +
+                             std::string(GS_MPIEXEC) + " -n 3 --oversubscribe " + sweep_bin() + " " + design.string() +
+                             " --out " + (d / "s").string();
+  ASSERT_EQ(shell("(" + mpirun + " >" + (d / "mpi.log").string() + " 2>&1; echo $? >" + (d / "rc").string() +
+                  ") >/dev/null 2>&1 &")
+                .code,
+            0);
+  // The worker writing a point names itself in the point's writer lock: SIGKILL it once it has
+  // completed a cycle of that point.
+  pid_t victim = 0;
+  for (int i = 0; i < 6000 && victim == 0 && !fs::exists(d / "rc"); ++i) {
+    if (fs::is_directory(d / "s" / "runs"))
+      for (const auto& run : fs::directory_iterator(d / "s" / "runs")) {
+        const std::string lock = slurp(run.path() / gs::ckpt::kWriterLockFile);
+        if (lock.rfind("pid ", 0) == 0 && fs::exists(run.path() / "journal.jsonl") &&
+            event_counts(run.path())["cycle_completed"] >= 1) {
+          victim = std::stoi(lock.substr(4));
+          break;
+        }
+      }
+    if (victim == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_GT(victim, 0) << "no worker was seen mid-run\n" << slurp(d / "mpi.log");
+  ASSERT_EQ(kill(victim, SIGKILL), 0);
+  for (int i = 0; i < 12000 && !fs::exists(d / "rc"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(fs::exists(d / "rc")) << "mpirun did not end after a worker was killed\n" << slurp(d / "mpi.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the rc file's content
+  EXPECT_NE(std::stoi(slurp(d / "rc")), 0) << slurp(d / "mpi.log");
+  // Nothing was written twice, and the rerun finishes the design as if nothing had happened.
+  for (const auto& run : fs::directory_iterator(d / "s" / "runs")) {
+    if (!fs::exists(run.path() / "journal.jsonl")) continue;
+    const auto n = event_counts(run.path());
+    EXPECT_EQ(n.at("run_started"), 1) << run.path();
+    EXPECT_LE(n.count("run_finished") ? n.at("run_finished") : 0, 1) << run.path();
+  }
+  const Result rerun = sweep(design.string() + " --out " + (d / "s").string());
+  ASSERT_EQ(rerun.code, 0) << rerun.output;
+  EXPECT_EQ(digests(d / "s"), digests(d / "alone"));
+  for (const auto& run : fs::directory_iterator(d / "s" / "runs")) EXPECT_EQ(event_counts(run.path()).at("run_finished"), 1);
+  EXPECT_EQ(table_rows(d / "s"), 4u);
+  fs::remove_all(d);
+}
+#endif
