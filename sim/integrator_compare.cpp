@@ -12,8 +12,8 @@
 
 #include "checkpoints/checkpoint.hpp"
 #include "sim/generate.hpp"
-#include "sim/lammps.hpp"
 #include "sim/measure.hpp"
+#include "sim/packing_input.hpp"
 #include "sim/protocol.hpp"
 #include "sim/snapshot.hpp"
 
@@ -68,12 +68,7 @@ CompareStart compare_start(const std::string& path) {
   Config cfg = load_config(path);
   cfg.integrator = Config::Integrator{};
   Rng rng(cfg.packing.seed);
-  Packing p;
-  const std::string& file = cfg.packing.file;
-  if (file.empty()) p = random_packing(cfg, rng);
-  else if (std::filesystem::path(file).extension() == ".h5") p = packing_from_checkpoint(ckpt::read(file), file);
-  else if (is_lammps_data_file(file)) p = read_lammps_packing(file, cfg);
-  else p = read_csv_packing(file, cfg);
+  Packing p = cfg.packing.file.empty() ? random_packing(cfg, rng) : read_packing_file(cfg);
   const double r_min = *std::min_element(p.grains.radius.begin(), p.grains.radius.end());
   out.system = make_system(make_model(cfg, r_min), std::move(p.grains), p.walls);
   out.system.mu = cfg.compaction.friction;

@@ -23,8 +23,8 @@
 #include "checkpoints/run_directory.hpp"
 #include "gs/version.hpp"
 #include "sim/generate.hpp"
-#include "sim/lammps.hpp"
 #include "sim/measure.hpp"
+#include "sim/packing_input.hpp"
 #include "sim/protocol.hpp"
 #include "sim/snapshot.hpp"
 
@@ -406,12 +406,7 @@ Packing initial_packing(const Config& cfg, Rng& rng, std::string& source) {
     return random_packing(cfg, rng);
   }
   source = file;
-  if (fs::path(file).extension() == ".h5") {
-    const ckpt::Checkpoint c = ckpt::read(file);
-    return packing_from_checkpoint(c, file);
-  }
-  if (is_lammps_data_file(file)) return read_lammps_packing(file, cfg);
-  return read_csv_packing(file, cfg);
+  return read_packing_file(cfg);
 }
 
 System start_system(const Config& cfg, Packing p) {

@@ -2,8 +2,8 @@
 // version of the code that introduced checkpoint format V (scripts/golden; tests/data/README.md).
 // Every one of them must stay readable: the analyzer analyses it, and `resume` either
 // continues it to its end or refuses with a message naming the format. The golden run of the
-// current format also pins the engine's bits: a fresh run of its run.toml writes the same
-// state digests.
+// current format also pins the engine's bits: a fresh run of its run.toml computes the same
+// checkpoints.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -52,6 +52,21 @@ std::map<std::int64_t, std::string> state_digests(const fs::path& run) {
   std::map<std::int64_t, std::string> out;
   for (const auto& c : ckpt::list_checkpoints(run))
     out[c.cycle] = std::get<std::string>(ckpt::read(c.file).root.at("state_digest"));
+  return out;
+}
+
+// The digest of what the engine computed: every group (state, samples, peak) and the clock,
+// without the provenance (configuration text, run_id, producer) that a new key or version
+// changes while the arithmetic stays the same.
+std::map<std::int64_t, std::string> physics_digests(const fs::path& run) {
+  std::map<std::int64_t, std::string> out;
+  for (const auto& c : ckpt::list_checkpoints(run)) {
+    ckpt::Checkpoint k = ckpt::read(c.file);
+    std::map<std::string, ckpt::Attribute> clock;
+    for (const char* name : {"cycle", "step", "time"}) clock[name] = k.root.at(name);
+    k.root = clock;
+    out[c.cycle] = ckpt::digest(k);
+  }
   return out;
 }
 
@@ -107,12 +122,12 @@ TEST(Golden, AFreshRunOfTheCurrentGoldenConfigurationWritesTheSameBits) {
   const fs::path golden = runs.at(ckpt::kFormatVersion);
   const fs::path d = fs::temp_directory_path() / ("gs-golden-fresh-" + std::to_string(getpid()));
   fs::remove_all(d);
-  const auto stored = state_digests(golden);
+  const auto stored = physics_digests(golden);
   const Result r = shell(kSim + " run " + (golden / ckpt::kRunConfigFile).string() + " --out " + (d / "run").string() +
                          " --max-cycles " + std::to_string(stored.rbegin()->first));
   ASSERT_EQ(r.code, 0) << r.output;
   // A difference means the engine's arithmetic changed: if that is intended, it is a new
   // result, and the golden run of the current format is rewritten (scripts/golden --force).
-  EXPECT_EQ(state_digests(d / "run"), stored);
+  EXPECT_EQ(physics_digests(d / "run"), stored);
   fs::remove_all(d);
 }
