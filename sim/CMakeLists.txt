@@ -10,7 +10,7 @@ endif()
 # The engine: state, contact law, neighbours, forces, integrator, measures, protocol, and the
 # mapping to the checkpoint contract. Used by every binary.
 add_library(gs_engine STATIC
-  column.cpp system.cpp kicks.cpp neighbors.cpp forces.cpp model.cpp measure.cpp generate.cpp protocol.cpp stationarity.cpp snapshot.cpp runner.cpp
+  column.cpp system.cpp kicks.cpp kernel_variant.cpp neighbors.cpp forces.cpp model.cpp measure.cpp generate.cpp protocol.cpp stationarity.cpp snapshot.cpp runner.cpp
   integrator.cpp integrator_compare.cpp lammps.cpp tile.cpp packing_input.cpp)
 target_link_libraries(gs_engine PUBLIC gs_config gs_checkpoints Eigen3::Eigen PkgConfig::XXHASH Threads::Threads)
 # The step loop's kernels: std::sqrt without errno (the result is the same correctly rounded

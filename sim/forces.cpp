@@ -105,7 +105,7 @@ struct PairLaw {
   double width, kn, kt, mu, dt, gamma_n0, gamma_t0, tfrac;
 };
 
-// The kernels are GS_KERNEL (sim/kernel.hpp): one version per x86-64 level, the same bits.
+// The kernels are gs::Kernel (sim/kernel.hpp): one version per x86-64 level, the same bits.
 
 // Pairs [p0, p1): kinematics, the law of contact_law.hpp (linear_spring_dashpot, written with
 // selects instead of branches: the same operations in the same order for pairs in contact),
@@ -165,18 +165,8 @@ template <bool kStoreForces>
 // The two versions of the kernel: with the per-pair outputs fn and ft, and without (a step
 // inside a batch, Finish::KickDrift). Two functions, not a run-time flag: a branch in the loop,
 // even loop-invariant, kept GCC from vectorising it (the step ran at half speed).
-#define GS_PAIR_CHUNK_PARAMS                                                                                         \
-  const std::int32_t *__restrict I, const std::int32_t *__restrict J, const double *__restrict X,                 \
-      const double *__restrict Y, const double *__restrict VX, const double *__restrict VY,                       \
-      const double *__restrict RW, const double *__restrict RSUM, const double *__restrict CRIT,                  \
-      double *__restrict SPRING, double *__restrict FN, double *__restrict FT, double *__restrict OV,            \
-      const PairLaw k, std::size_t p0, std::size_t p1, double *__restrict bfx, double *__restrict bfy,            \
-      double *__restrict bft
-#define GS_PAIR_CHUNK_ARGS I, J, X, Y, VX, VY, RW, RSUM, CRIT, SPRING, FN, FT, OV, k, p0, p1, bfx, bfy, bft
-GS_KERNEL void pair_chunk(GS_PAIR_CHUNK_PARAMS) { pair_chunk_body<true>(GS_PAIR_CHUNK_ARGS); }
-GS_KERNEL void pair_chunk_no_outputs(GS_PAIR_CHUNK_PARAMS) { pair_chunk_body<false>(GS_PAIR_CHUNK_ARGS); }
-#undef GS_PAIR_CHUNK_PARAMS
-#undef GS_PAIR_CHUNK_ARGS
+using PairChunk = Kernel<&pair_chunk_body<true>>;
+using PairChunkNoOutputs = Kernel<&pair_chunk_body<false>>;
 
 // The same outputs under Hertz-Mindlin (scalar): the law needs the pair's previous overlap,
 // its R* and m* (hertz_mindlin.hpp). Apart pairs: no force, history erased.
@@ -270,7 +260,7 @@ void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t 
   double* __restrict bft = bfy + np;
   PairList& pl = s.pairs;
   if constexpr (std::is_same_v<Law, LinearLaw>) {
-    (store_forces ? pair_chunk : pair_chunk_no_outputs)(
+    (store_forces ? PairChunk::version() : PairChunkNoOutputs::version())(
         I, J, g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), s.r_omega.data(), pl.rsum.data(), pl.crit.data(),
         pl.spring.data(), pl.fn.data(), pl.ft.data(), pl.overlap.data(), pair_law, pb, pe, bfx, bfy, bft);
   } else {

@@ -56,18 +56,19 @@ template <int kKicks, bool kCheck>
   a.x, a.y, a.vx, a.vy, a.omega, a.fx, a.fy, a.torque, a.mass, a.inertia, a.radius, a.r_omega, a.x_ref, a.y_ref, k0, \
       k1, a.dt, a.width, a.limit, a.near, a.speed2
 
-GS_KERNEL unsigned kick_drift_kernel(const DriftArrays& a, std::size_t k0, std::size_t k1) {
+[[gnu::always_inline]] inline unsigned kick_drift_body(const DriftArrays& a, std::size_t k0, std::size_t k1) {
   return a.check ? kicks_and_drift<1, true>(GS_DRIFT_ARGS(a)) : kicks_and_drift<1, false>(GS_DRIFT_ARGS(a));
 }
-GS_KERNEL unsigned kick_kick_drift_kernel(const DriftArrays& a, std::size_t k0, std::size_t k1) {
+[[gnu::always_inline]] inline unsigned kick_kick_drift_body(const DriftArrays& a, std::size_t k0, std::size_t k1) {
   return a.check ? kicks_and_drift<2, true>(GS_DRIFT_ARGS(a)) : kicks_and_drift<2, false>(GS_DRIFT_ARGS(a));
 }
 #undef GS_DRIFT_ARGS
 
-GS_KERNEL void half_kick_kernel(double* __restrict vx, double* __restrict vy, double* __restrict om,
-                                const double* __restrict fx, const double* __restrict fy,
-                                const double* __restrict tq, const double* __restrict m,
-                                const double* __restrict in, std::size_t k0, std::size_t k1, double half) {
+[[gnu::always_inline]] inline void half_kick_body(double* __restrict vx, double* __restrict vy, double* __restrict om,
+                                                  const double* __restrict fx, const double* __restrict fy,
+                                                  const double* __restrict tq, const double* __restrict m,
+                                                  const double* __restrict in, std::size_t k0, std::size_t k1,
+                                                  double half) {
   for (std::size_t k = k0; k < k1; ++k) {
     vx[k] += half * fx[k] / m[k];
     vy[k] += half * fy[k] / m[k];
@@ -77,13 +78,15 @@ GS_KERNEL void half_kick_kernel(double* __restrict vx, double* __restrict vy, do
 
 }  // namespace
 
-unsigned kick_drift(const DriftArrays& a, std::size_t k0, std::size_t k1) { return kick_drift_kernel(a, k0, k1); }
+unsigned kick_drift(const DriftArrays& a, std::size_t k0, std::size_t k1) {
+  return Kernel<&kick_drift_body>::run(a, k0, k1);
+}
 unsigned kick_kick_drift(const DriftArrays& a, std::size_t k0, std::size_t k1) {
-  return kick_kick_drift_kernel(a, k0, k1);
+  return Kernel<&kick_kick_drift_body>::run(a, k0, k1);
 }
 void half_kick(double* vx, double* vy, double* omega, const double* fx, const double* fy, const double* torque,
                const double* mass, const double* inertia, std::size_t k0, std::size_t k1, double half) {
-  half_kick_kernel(vx, vy, omega, fx, fy, torque, mass, inertia, k0, k1, half);
+  Kernel<&half_kick_body>::run(vx, vy, omega, fx, fy, torque, mass, inertia, k0, k1, half);
 }
 
 }  // namespace gs

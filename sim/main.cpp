@@ -13,6 +13,7 @@
 #include "sim/config.hpp"
 #include "sim/generate.hpp"
 #include "sim/integrator_compare.hpp"
+#include "sim/kernel.hpp"
 #include "sim/lammps.hpp"
 #include "sim/packing_input.hpp"
 #include "sim/runner.hpp"
@@ -72,7 +73,7 @@ int compare_integrators(const std::string& input, const std::string& time, const
 int main(int argc, char** argv) {
   CLI::App app{"granular-sim: 2D polydisperse granular solids under cyclic uniaxial compression.\n"
                "Compacts a packing, cycles it to the limit cycle and writes one HDF5 checkpoint per cycle."};
-  app.set_version_flag("--version", std::string(gs::kProducer));
+  app.set_version_flag("--version", std::string(gs::kProducer) + "\n" + gs::kernel_report());
   app.require_subcommand(1);
 
   std::string config_path, out_dir, run_dir;

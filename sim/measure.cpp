@@ -13,11 +13,11 @@ namespace {
 
 // The terms f (x) l of every listed pair (f on i, l = d n from j to i) in a loop that
 // vectorises: pair_normal's and pair_fx's expressions (the same bits); apart pairs +0.0.
-GS_KERNEL void stress_terms(const std::int32_t* __restrict I, const std::int32_t* __restrict J,
-                            const double* __restrict X, const double* __restrict Y, const double* __restrict FN,
-                            const double* __restrict FT, const double* __restrict OV, double width, std::size_t m,
-                            double* __restrict txx, double* __restrict tyy, double* __restrict txy,
-                            double* __restrict tyx) {
+[[gnu::always_inline]] inline void stress_terms_body(
+    const std::int32_t* __restrict I, const std::int32_t* __restrict J, const double* __restrict X,
+    const double* __restrict Y, const double* __restrict FN, const double* __restrict FT, const double* __restrict OV,
+    double width, std::size_t m, double* __restrict txx, double* __restrict tyy, double* __restrict txy,
+    double* __restrict tyx) {
   for (std::size_t p = 0; p < m; ++p) {
     const PairNormal n = unit_normal(periodic_dx(X[I[p]] - X[J[p]], width), Y[I[p]] - Y[J[p]]);
     const double lx = n.d * n.nx, ly = n.d * n.ny;
@@ -41,8 +41,8 @@ Stress contact_stress(const System& s) {
   thread_local std::vector<double> terms;
   terms.resize(4 * m);
   double* t = terms.data();
-  stress_terms(pl.i.data(), pl.j.data(), g.x.data(), g.y.data(), pl.fn.data(), pl.ft.data(), pl.overlap.data(),
-               s.walls.width, m, t, t + m, t + 2 * m, t + 3 * m);
+  Kernel<&stress_terms_body>::run(pl.i.data(), pl.j.data(), g.x.data(), g.y.data(), pl.fn.data(), pl.ft.data(),
+                                  pl.overlap.data(), s.walls.width, m, t, t + m, t + 2 * m, t + 3 * m);
   // Every listed pair, apart ones adding +-0.0 (which changes no bit of a nonzero sum, and
   // +0.0 + -0.0 is +0.0): no branch on the random pattern of apart pairs.
   double xx = 0, yy = 0, xy = 0, yx = 0;
@@ -178,9 +178,10 @@ namespace {
 // the series of segment_area_of_height (8 terms up to kShortSeriesLimit, 16 above) with its
 // operations in its order (the same bits); apart pairs 0; flag[p] = 1 where the lens needs
 // lens_area_of_overlap instead.
-GS_KERNEL void thin_lenses(const std::int32_t* __restrict I, const std::int32_t* __restrict J,
-                           const double* __restrict R, const double* __restrict OV, std::size_t m,
-                           const double* __restrict c, double* __restrict lens, unsigned char* __restrict flag) {
+[[gnu::always_inline]] inline void thin_lenses_body(const std::int32_t* __restrict I, const std::int32_t* __restrict J,
+                                                    const double* __restrict R, const double* __restrict OV,
+                                                    std::size_t m, const double* __restrict c,
+                                                    double* __restrict lens, unsigned char* __restrict flag) {
   const double c1 = c[1], c2 = c[2], c3 = c[3], c4 = c[4], c5 = c[5], c6 = c[6], c7 = c[7], c8 = c[8];
   double ck[kSeriesTerms + 1];
   for (int k = 0; k <= kSeriesTerms; ++k) ck[k] = c[k];
@@ -219,8 +220,8 @@ double void_fraction(const System& s) {
   thread_local std::vector<unsigned char> flag;
   lens.resize(m);
   flag.resize(m);
-  thin_lenses(pl.i.data(), pl.j.data(), g.radius.data(), pl.overlap.data(), m, segment_series().c, lens.data(),
-              flag.data());
+  Kernel<&thin_lenses_body>::run(pl.i.data(), pl.j.data(), g.radius.data(), pl.overlap.data(), m, segment_series().c,
+                                 lens.data(), flag.data());
   // The few thick lenses by the closed form; then one branch-free sum in pair order (apart
   // pairs subtract +0.0, which changes no bit): the pattern of apart pairs is random, and a
   // branch on it mispredicts once in a few pairs in a sample that follows the step loop.

@@ -40,6 +40,10 @@ endif()
 if(TARGET test_packing_input)
   add_dependencies(test_packing_input granular-sim)
 endif()
+# The kernel variants' test runs the simulator with GS_KERNEL_VARIANT set.
+if(TARGET test_kernel_variants)
+  add_dependencies(test_kernel_variants granular-sim)
+endif()
 # The analyzer's end-to-end test makes a run with the simulator, then analyses it.
 if(TARGET test_analyze_cli)
   add_dependencies(test_analyze_cli granular-analyze granular-sim)
