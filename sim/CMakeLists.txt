@@ -14,8 +14,13 @@ add_library(gs_engine STATIC
   integrator.cpp integrator_compare.cpp lammps.cpp tile.cpp packing_input.cpp)
 target_link_libraries(gs_engine PUBLIC gs_config gs_checkpoints Eigen3::Eigen PkgConfig::XXHASH Threads::Threads)
 # The step loop's kernels: std::sqrt without errno (the result is the same correctly rounded
-# value; errno is never read) so that the pair loop vectorises (docs/PERFORMANCE.md).
-set_source_files_properties(forces.cpp system.cpp kicks.cpp measure.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+# value; errno is never read) so that the pair loop vectorises (docs/PERFORMANCE.md). The
+# kernels' files also without trapping math (no program reads the floating-point exception
+# flags): GCC may then evaluate both arms of a select, which is what lets the loops with
+# selects vectorise without AVX-512's masks, i.e. in the avx2 and baseline variants. Neither
+# flag changes a value (docs/DETERMINISM.md).
+set_source_files_properties(system.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+set_source_files_properties(forces.cpp kicks.cpp measure.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 if(GS_WITH_SUNDIALS)
   # The validation integrators (ARKODE ERKStep, CVODE Adams); optional, see docs/INTEGRATORS.md.
   target_sources(gs_engine PRIVATE sundials_integrators.cpp)

@@ -7,8 +7,10 @@
 // the version chosen once at load time: GS_KERNEL_VARIANT=baseline|avx2|avx512 in the
 // environment (a misspelt name, or a variant the CPU or the build lacks, is refused with a
 // message and exit code 2), else the best the CPU has. Every translation unit with kernels is
-// built with -ffp-contract=off and -fno-math-errno (sim/CMakeLists.txt), and IEEE +, -, *, /
-// and sqrt round the same in every vector width, so the versions give the same bits
+// built with -ffp-contract=off, -fno-math-errno and -fno-trapping-math (sim/CMakeLists.txt;
+// without the last, GCC vectorises a loop with selects only where AVX-512 masks guard the arm
+// not taken, and the avx2 and baseline versions stayed scalar), and IEEE +, -, *, / and sqrt
+// round the same in every vector width, so the versions give the same bits
 // (docs/DETERMINISM.md, tests/test_kernel_variants.cpp); only the speed differs. Clang,
 // sanitizer and non-x86-64 builds have the baseline version only.
 //
