@@ -797,14 +797,47 @@ void check_cycles(const Config& c, const std::string& file) {
                     " exceeds loading.max_cycles = " + std::to_string(c.loading.max_cycles));
 }
 
+// Every check across keys with its entry in docs/CONFIG.md: the page lists exactly the checks
+// that run, in the order they run.
+struct CrossCheck {
+  void (*check)(const Config&, const std::string&);
+  std::string_view doc;  // one Markdown list item, without the leading "- "
+};
+
+constexpr CrossCheck kCrossChecks[] = {
+    {check_grains_fit,
+     "**Grains fit the box** (random placement, `packing.file` empty): the expected area fraction "
+     "`N pi (1 + delta^2 / 3) / (W H)` must be at most 0.5, since random sequential placement jams near "
+     "0.55 (`<r^2> = Rav^2 (1 + delta^2 / 3)` for radii uniform in `Rav [1 - delta, 1 + delta]`; `W`, "
+     "`H` in units of `Rav`)."},
+    {check_periodic_width,
+     "**Periodic width**: `packing.width >= 2 (2 (1 + delta) + neighbors.skin)`, so that the minimum "
+     "image convention holds for every pair within the neighbour cutoff."},
+    {check_time_step,
+     "**Stable time step**: an explicit `time.step` must be at most `0.1 t_c`, where "
+     "`t_c = pi sqrt(m_eff / k_n)` is the undamped contact duration of the two smallest grains, "
+     "`m_eff = m_min / 2`, `m_min = rho_g pi (Rav (1 - delta))^2`. With the defaults of Table I, "
+     "`t_c = 4.63e-6 s`."},
+    {check_integrator,
+     "**Integrator available**: `integrator.method = \"arkode\"` or `\"cvode\"` needs a build with "
+     "SUNDIALS (CMake option `GS_WITH_SUNDIALS`, on when SUNDIALS is found)."},
+    {check_contact_law,
+     "**Contact law and integrator**: `contact.law = \"hertz_mindlin\"` needs `integrator.method = "
+     "\"verlet\"`; the SUNDIALS integrators have the rate form of the linear law only."},
+    {check_cycles, "**Cycles**: `loading.min_cycles <= loading.max_cycles`."},
+    {check_initial_overlap,
+     "**Initial overlap**: `packing.max_initial_overlap <= safety.max_overlap`, since a packing "
+     "overlapping more would fail the run at its first check."},
+};
+
 void check_across_keys(const Config& c, const std::string& file) {
-  check_grains_fit(c, file);
-  check_periodic_width(c, file);
-  check_time_step(c, file);
-  check_integrator(c, file);
-  check_contact_law(c, file);
-  check_cycles(c, file);
-  check_initial_overlap(c, file);
+  for (const CrossCheck& k : kCrossChecks) k.check(c, file);
+}
+
+std::string cross_checks_markdown() {
+  std::string out = "## Checks across keys\n\nAfter every key is read:\n\n";
+  for (const CrossCheck& k : kCrossChecks) out += "- " + std::string(k.doc) + "\n";
+  return out + "\n";
 }
 
 // ------------------------------------------------------------------------------------------
@@ -869,27 +902,7 @@ constexpr std::string_view kMarkdownIntro =
     "`granular-sim check --defaults --markdown > docs/CONFIG.md`; a test fails when they "
     "differ.\n";
 
-constexpr std::string_view kMarkdownChecks =
-    "## Checks across keys\n"
-    "\n"
-    "After every key is read:\n"
-    "\n"
-    "- **Grains fit the box** (random placement, `packing.file` empty): the expected area "
-    "fraction `N pi (1 + delta^2 / 3) / (W H)` must be at most 0.5, since random sequential "
-    "placement jams near 0.55 (`<r^2> = Rav^2 (1 + delta^2 / 3)` for radii uniform in "
-    "`Rav [1 - delta, 1 + delta]`; `W`, `H` in units of `Rav`).\n"
-    "- **Periodic width**: `packing.width >= 2 (2 (1 + delta) + neighbors.skin)`, so that the "
-    "minimum image convention holds for every pair within the neighbour cutoff.\n"
-    "- **Stable time step**: an explicit `time.step` must be at most `0.1 t_c`, where "
-    "`t_c = pi sqrt(m_eff / k_n)` is the undamped contact duration of the two smallest grains, "
-    "`m_eff = m_min / 2`, `m_min = rho_g pi (Rav (1 - delta))^2`. With the defaults of Table I, "
-    "`t_c = 4.63e-6 s`.\n"
-    "- **Integrator available**: `integrator.method = \"arkode\"` or `\"cvode\"` needs a "
-    "build with SUNDIALS (CMake option `GS_WITH_SUNDIALS`, on when SUNDIALS is found).\n"
-    "- **Cycles**: `loading.min_cycles <= loading.max_cycles`.\n"
-    "- **Initial overlap**: `packing.max_initial_overlap <= safety.max_overlap`, since a packing "
-    "overlapping more would fail the run at its first check.\n"
-    "\n"
+constexpr std::string_view kMarkdownPackingFiles =
     "## Packings from files\n"
     "\n"
     "`packing.file` names a CSV of `x, y, r` [m] in the configured box (`W = packing.width Rav` "
@@ -1060,7 +1073,7 @@ std::string parameter_table_markdown() {
              cell(p.meaning) + " |\n";
     }
   }
-  out += "\n" + std::string(kMarkdownChecks);
+  out += "\n" + cross_checks_markdown() + std::string(kMarkdownPackingFiles);
   return out;
 }
 
