@@ -137,8 +137,7 @@ int run_in_turn(const Design& d, const fs::path& dir, const ExecOptions& opt, co
     progress.started(p);
     const PointResult r = run_point(d, p, dir, opt);
     progress.finished(p, r);
-    if (r.code == 2) worst = 2;
-    else if (r.code != 0 && worst == 0) worst = 1;
+    worst = worse_exit_code(worst, r.code);
   }
   progress.summary();
   return worst;

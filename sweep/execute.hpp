@@ -53,6 +53,13 @@ struct ExecOptions {
 // failures: they are in the result (code 1 run failure, 2 bad input).
 PointResult run_point(const Design& d, const Point& p, const std::filesystem::path& dir, const ExecOptions& opt);
 
+// The sweep's exit code after a point's: 2 (bad input) outranks 1 (a run failed), which
+// outranks 0.
+inline int worse_exit_code(int so_far, int point) {
+  if (point == 2 || so_far == 2) return 2;
+  return point != 0 || so_far != 0 ? 1 : 0;
+}
+
 // The points `which` one after the other in this process, with progress lines. Returns 0, or
 // the worst code of a point (2 before 1).
 int run_in_turn(const Design& d, const std::filesystem::path& dir, const ExecOptions& opt,

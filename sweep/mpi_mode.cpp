@@ -95,8 +95,7 @@ int coordinator(const Design& d, const fs::path& dir, const ExecOptions& opt, in
       }
       if (r.code != 0) r.message = "see the worker's message above and " + (point_dir(dir, p) / ckpt::kJournalFile).string();
       progress.finished(p, r, st.MPI_SOURCE);
-      if (r.code == 2) worst = 2;
-      else if (r.code != 0 && worst == 0) worst = 1;
+      worst = worse_exit_code(worst, r.code);
     }
     long long next = -1;
     if (!pending.empty()) {
