@@ -3,7 +3,6 @@
 // a new parameter is one row here (plus its field in config.hpp) and nothing can drift apart.
 #include "sim/config.hpp"
 
-#include <cereal/archives/json.hpp>
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -23,6 +22,8 @@
 #include <type_traits>
 #include <utility>
 #include <variant>
+
+#include "checkpoints/json.hpp"
 
 namespace gs {
 namespace {
@@ -843,23 +844,13 @@ std::string cross_checks_markdown() {
 // ------------------------------------------------------------------------------------------
 // Writing.
 
-template <class T>
-void write_json(cereal::JSONOutputArchive& ar, const std::string& name, const IntegerKind<T>& k,
-                const Config& c) {
-  ar(cereal::make_nvp(name, k.at.get(c)));
-}
-void write_json(cereal::JSONOutputArchive& ar, const std::string& name, const RealKind& k,
-                const Config& c) {
-  ar(cereal::make_nvp(name, k.at.get(c)));
-}
-void write_json(cereal::JSONOutputArchive& ar, const std::string& name, const StringKind& k,
-                const Config& c) {
-  ar(cereal::make_nvp(name, k.at.get(c)));
-}
+void write_json(json::LineWriter& w, const IntegerKind<std::int64_t>& k, const Config& c) { w.Int64(k.at.get(c)); }
+void write_json(json::LineWriter& w, const IntegerKind<std::uint64_t>& k, const Config& c) { w.Uint64(k.at.get(c)); }
+void write_json(json::LineWriter& w, const RealKind& k, const Config& c) { w.Double(k.at.get(c)); }
+void write_json(json::LineWriter& w, const StringKind& k, const Config& c) { json::string(w, k.at.get(c)); }
 template <class E>
-void write_json(cereal::JSONOutputArchive& ar, const std::string& name, const EnumKind<E>& k,
-                const Config& c) {
-  ar(cereal::make_nvp(name, std::string(name_of(k, k.at.get(c)))));
+void write_json(json::LineWriter& w, const EnumKind<E>& k, const Config& c) {
+  json::string(w, name_of(k, k.at.get(c)));
 }
 
 std::span<const Parameter> parameters_of(std::string_view section) {
@@ -1037,25 +1028,20 @@ std::string to_toml(const Config& c) {
 }
 
 std::string to_json(const Config& c) {
-  std::ostringstream stream;
-  {
-    cereal::JSONOutputArchive ar(stream, cereal::JSONOutputArchive::Options::NoIndent());
-    for (const Section& s : kSections) {
-      const std::string section(s.name);
-      ar.setNextName(section.c_str());
-      ar.startNode();
-      for (const Parameter& p : parameters_of(s.name)) {
-        const std::string name(field_of(p.key));
-        std::visit([&](const auto& k) { write_json(ar, name, k, c); }, p.kind);
-      }
-      ar.finishNode();
+  json::rj::StringBuffer out;
+  json::LineWriter w(out);
+  w.StartObject();
+  for (const Section& s : kSections) {
+    json::key(w, s.name);
+    w.StartObject();
+    for (const Parameter& p : parameters_of(s.name)) {
+      json::key(w, field_of(p.key));
+      std::visit([&](const auto& k) { write_json(w, k, c); }, p.kind);
     }
-  }  // the archive closes the root object when it goes out of scope
-  // Even without indentation the writer breaks lines; inside strings a newline is escaped,
-  // so every raw newline is layout and the result fits on one journal line.
-  std::string json = stream.str();
-  std::erase(json, '\n');
-  return json;
+    w.EndObject();
+  }
+  w.EndObject();
+  return std::string(out.GetString(), out.GetSize());
 }
 
 std::string parameter_table_markdown() {

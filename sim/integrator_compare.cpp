@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "checkpoints/checkpoint.hpp"
+#include "checkpoints/json.hpp"
 #include "sim/generate.hpp"
 #include "sim/measure.hpp"
 #include "sim/packing_input.hpp"
@@ -288,52 +289,81 @@ std::string comparison_text(const Comparison& c) {
 }
 
 std::string comparison_json(const Comparison& c) {
-  std::ostringstream o;
-  const auto n = [](double x) { return std::isfinite(x) ? num(x, "%.17g") : std::string("null"); };
-  const auto str = [](const std::string& s) {
-    std::string out = "\"";
-    for (char ch : s) {
-      if (ch == '"' || ch == '\\') out += '\\';
-      if (static_cast<unsigned char>(ch) < 0x20) {
-        char buf[8];
-        std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(ch));
-        out += buf;
-        continue;
-      }
-      out += ch;
-    }
-    return out + "\"";
+  json::rj::StringBuffer out;
+  json::PrettyWriter w(out);
+  w.SetIndent(' ', 2);
+  const auto orders = [&](const char* name, const double* p) {
+    json::key(w, name);
+    w.StartObject();
+    json::number_field(w, "dt", p[0]);
+    json::number_field(w, "dt/2", p[1]);
+    json::number_field(w, "richardson", p[2]);
+    w.EndObject();
   };
-  const auto triple = [&](const double* p) {
-    return "{\"dt\": " + n(p[0]) + ", \"dt/2\": " + n(p[1]) + ", \"richardson\": " + n(p[2]) + "}";
-  };
-  o << "{\n  \"source\": " << str(c.source) << ",\n  \"motion\": " << str(c.motion) << ",\n  \"grains\": " << c.grains
-    << ",\n  \"contacts\": " << c.contacts << ",\n  \"contact_time\": " << n(c.contact_time) << ",\n  \"dt\": " << n(c.dt)
-    << ",\n  \"dt_over_contact_time\": " << n(c.dt / c.contact_time) << ",\n  \"time\": " << n(c.time)
-    << ",\n  \"steps\": " << c.steps << ",\n  \"v_bottom\": " << n(c.v_bottom) << ",\n  \"v_top\": " << n(c.v_top)
-    << ",\n  \"reference\": " << str(c.reference) << ",\n  \"scales\": {\"mean_overlap\": " << n(c.mean_overlap)
-    << ", \"max_speed\": " << n(c.max_speed) << ", \"max_contact_force\": " << n(c.max_contact_force)
-    << ", \"sigma_yy\": " << n(c.sigma_yy) << "},\n  \"runs\": [\n";
-  for (std::size_t k = 0; k < c.runs.size(); ++k) {
-    const CompareRun& r = c.runs[k];
-    o << "    {\"name\": " << str(r.name) << ", \"integrator\": " << str(integrator_name(r.method))
-      << ", \"description\": " << str(r.description) << ", \"step\": " << n(r.step) << ", \"wall_seconds\": " << n(r.wall_seconds)
-      << ", \"steps\": " << r.stats.steps << ", \"rejected_steps\": " << r.stats.rejected
-      << ", \"rhs_evaluations\": " << r.stats.rhs_evaluations << ", \"resets\": " << r.stats.resets
-      << ", \"restarts\": " << r.stats.restarts << ", \"spring_projections\": " << r.stats.projections
-      << ", \"smallest_step\": " << n(r.stats.steps ? r.stats.smallest_step : NAN) << ", \"largest_step\": " << n(r.stats.largest_step)
-      << ",\n     \"deviation\": {\"position\": " << n(r.position) << ", \"velocity\": " << n(r.velocity)
-      << ", \"spin_times_radius\": " << n(r.spin) << ", \"contact_force\": " << n(r.contact_force)
-      << ", \"sigma_yy\": " << n(r.stress_yy) << ", \"position_over_mean_overlap\": " << n(ratio(r.position, c.mean_overlap))
-      << ", \"contact_force_over_max\": " << n(ratio(r.contact_force, c.max_contact_force))
-      << ", \"sigma_yy_relative\": " << n(ratio(r.stress_yy, std::fabs(c.sigma_yy))) << "}}" << (k + 1 < c.runs.size() ? "," : "")
-      << "\n";
+  w.StartObject();
+  json::field(w, "source", c.source);
+  json::field(w, "motion", c.motion);
+  json::field(w, "grains", static_cast<std::int64_t>(c.grains));
+  json::field(w, "contacts", static_cast<std::int64_t>(c.contacts));
+  json::number_field(w, "contact_time", c.contact_time);
+  json::number_field(w, "dt", c.dt);
+  json::number_field(w, "dt_over_contact_time", c.dt / c.contact_time);
+  json::number_field(w, "time", c.time);
+  json::field(w, "steps", static_cast<std::int64_t>(c.steps));
+  json::number_field(w, "v_bottom", c.v_bottom);
+  json::number_field(w, "v_top", c.v_top);
+  json::field(w, "reference", c.reference);
+  json::key(w, "scales");
+  w.StartObject();
+  json::number_field(w, "mean_overlap", c.mean_overlap);
+  json::number_field(w, "max_speed", c.max_speed);
+  json::number_field(w, "max_contact_force", c.max_contact_force);
+  json::number_field(w, "sigma_yy", c.sigma_yy);
+  w.EndObject();
+  json::key(w, "runs");
+  w.StartArray();
+  for (const CompareRun& r : c.runs) {
+    w.StartObject();
+    json::field(w, "name", r.name);
+    json::field(w, "integrator", integrator_name(r.method));
+    json::field(w, "description", r.description);
+    json::number_field(w, "step", r.step);
+    json::number_field(w, "wall_seconds", r.wall_seconds);
+    json::field(w, "steps", r.stats.steps);
+    json::field(w, "rejected_steps", r.stats.rejected);
+    json::field(w, "rhs_evaluations", r.stats.rhs_evaluations);
+    json::field(w, "resets", r.stats.resets);
+    json::field(w, "restarts", r.stats.restarts);
+    json::field(w, "spring_projections", r.stats.projections);
+    json::number_field(w, "smallest_step", r.stats.steps ? r.stats.smallest_step : NAN);
+    json::number_field(w, "largest_step", r.stats.largest_step);
+    json::key(w, "deviation");
+    w.StartObject();
+    json::number_field(w, "position", r.position);
+    json::number_field(w, "velocity", r.velocity);
+    json::number_field(w, "spin_times_radius", r.spin);
+    json::number_field(w, "contact_force", r.contact_force);
+    json::number_field(w, "sigma_yy", r.stress_yy);
+    json::number_field(w, "position_over_mean_overlap", ratio(r.position, c.mean_overlap));
+    json::number_field(w, "contact_force_over_max", ratio(r.contact_force, c.max_contact_force));
+    json::number_field(w, "sigma_yy_relative", ratio(r.stress_yy, std::fabs(c.sigma_yy)));
+    w.EndObject();
+    w.EndObject();
   }
-  o << "  ],\n  \"verlet_order\": {\"position\": " << triple(c.order_position) << ", \"velocity\": " << triple(c.order_velocity)
-    << ", \"contact_force\": " << triple(c.order_force) << "},\n  \"reference_resolved\": " << (c.reference_resolved ? "true" : "false")
-    << ",\n  \"tolerance\": " << n(c.tolerance) << ",\n  \"dt_within_tolerance\": " << (c.within_tolerance ? "true" : "false")
-    << "\n}\n";
-  return o.str();
+  w.EndArray();
+  json::key(w, "verlet_order");
+  w.StartObject();
+  orders("position", c.order_position);
+  orders("velocity", c.order_velocity);
+  orders("contact_force", c.order_force);
+  w.EndObject();
+  json::key(w, "reference_resolved");
+  w.Bool(c.reference_resolved);
+  json::number_field(w, "tolerance", c.tolerance);
+  json::key(w, "dt_within_tolerance");
+  w.Bool(c.within_tolerance);
+  w.EndObject();
+  return std::string(out.GetString(), out.GetSize()) + "\n";
 }
 
 }  // namespace gs

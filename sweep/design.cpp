@@ -14,6 +14,7 @@
 
 #include <toml++/toml.h>
 
+#include "checkpoints/json.hpp"
 #include "sim/snapshot.hpp"
 #include "sweep/results.hpp"
 
@@ -95,41 +96,24 @@ void set_key(toml::table& t, const std::string& key, const toml::node& value) {
   value.visit([&](const auto& v) { s.insert_or_assign(field, v); });
 }
 
-std::string json_escape(const std::string& s) {
-  std::string o;
-  for (const char c : s) {
-    switch (c) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\n': o += "\\n"; break;
-      case '\t': o += "\\t"; break;
-      case '\r': o += "\\r"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char b[8];
-          std::snprintf(b, sizeof b, "\\u%04x", c);
-          o += b;
-        } else {
-          o += c;
-        }
-    }
-  }
-  return o;
-}
-
-std::string q(const std::string& s) { return "\"" + json_escape(s) + "\""; }
-
 // What granular-analyze needs to write rows of this design's results table (the columns'
 // design-dependent part, sweep/results.hpp).
-std::string results_layout_json(const Design& d) {
+void results_layout_json(json::PrettyWriter& w, const Design& d) {
   const analysis::TableLayout l = table_layout(d);
-  std::ostringstream o;
-  o << "{\"axes\": [";
-  for (std::size_t a = 0; a < l.axes.size(); ++a)
-    o << (a ? ", " : "") << "{\"label\": " << q(l.axes[a].label) << ", \"key\": " << q(l.axes[a].key)
-      << ", \"unit\": " << q(l.axes[a].unit) << "}";
-  o << "], \"cycles\": " << l.cycles << ", \"branch_samples\": " << l.branch_samples << "}";
-  return o.str();
+  w.StartObject();
+  json::key(w, "axes");
+  w.StartArray();
+  for (const auto& a : l.axes) {
+    w.StartObject();
+    json::field(w, "label", a.label);
+    json::field(w, "key", a.key);
+    json::field(w, "unit", a.unit);
+    w.EndObject();
+  }
+  w.EndArray();
+  json::field(w, "cycles", l.cycles);
+  json::field(w, "branch_samples", l.branch_samples);
+  w.EndObject();
 }
 
 void write_manifest(const Design& d, const fs::path& file) {
@@ -356,33 +340,57 @@ Design load_design(const fs::path& file) {
 }
 
 std::string manifest_json(const Design& d) {
-  std::ostringstream o;
-  o << "{\n  \"format\": \"granular-solids-sweep\",\n  \"format_version\": 1,\n";
-  o << "  \"name\": " << q(d.name) << ",\n";
-  o << "  \"design_digest\": " << q(d.digest) << ",\n";
-  o << "  \"sweep_file\": " << q(fs::absolute(d.file).lexically_normal().string()) << ",\n";
-  o << "  \"base_file\": " << q(d.base_file) << ",\n";
-  o << "  \"sweep_text\": " << q(d.text) << ",\n";
-  o << "  \"order\": \"seed-major: every combination of the axes with the first seed, then the next seed; the last axis varies fastest\",\n";
-  o << "  \"axes\": [";
-  for (std::size_t a = 0; a < d.axes.size(); ++a) {
-    o << (a ? ", " : "") << "{\"key\": " << q(d.axes[a].key) << ", \"label\": " << q(d.axes[a].label) << ", \"values\": [";
-    for (std::size_t v = 0; v < d.axes[a].values.size(); ++v) o << (v ? ", " : "") << q(d.axes[a].values[v]);
-    o << "]}";
+  json::rj::StringBuffer out;
+  json::PrettyWriter w(out);
+  w.SetIndent(' ', 2);
+  w.StartObject();
+  json::field(w, "format", "granular-solids-sweep");
+  json::field(w, "format_version", std::int64_t{1});
+  json::field(w, "name", d.name);
+  json::field(w, "design_digest", d.digest);
+  json::field(w, "sweep_file", fs::absolute(d.file).lexically_normal().string());
+  json::field(w, "base_file", d.base_file);
+  json::field(w, "sweep_text", d.text);
+  json::field(w, "order", "seed-major: every combination of the axes with the first seed, then the next seed; the last axis "
+                "varies fastest");
+  json::key(w, "axes");
+  w.StartArray();
+  for (const Axis& a : d.axes) {
+    w.StartObject();
+    json::field(w, "key", a.key);
+    json::field(w, "label", a.label);
+    json::key(w, "values");
+    w.StartArray();
+    for (const std::string& v : a.values) json::string(w, v);
+    w.EndArray();
+    w.EndObject();
   }
-  o << "],\n  \"seeds\": [";
-  for (std::size_t s = 0; s < d.seeds.size(); ++s) o << (s ? ", " : "") << d.seeds[s];
-  o << "],\n  \"results_layout\": " << results_layout_json(d) << ",\n  \"points\": [\n";
-  for (std::size_t k = 0; k < d.points.size(); ++k) {
-    const Point& p = d.points[k];
-    o << "    {\"index\": " << p.index << ", \"name\": " << q(p.name) << ", \"dir\": " << q("runs/" + p.name)
-      << ", \"seed\": " << p.seed << ", \"run_id\": " << q(run_id_of(p.config_toml)) << ", \"values\": {";
-    for (std::size_t a = 0; a < d.axes.size(); ++a)
-      o << (a ? ", " : "") << q(d.axes[a].key) << ": " << q(d.axes[a].values[p.value[a]]);
-    o << "}}" << (k + 1 < d.points.size() ? "," : "") << "\n";
+  w.EndArray();
+  json::key(w, "seeds");
+  w.StartArray();
+  for (const std::uint64_t seed : d.seeds) w.Uint64(seed);
+  w.EndArray();
+  json::key(w, "results_layout");
+  results_layout_json(w, d);
+  json::key(w, "points");
+  w.StartArray();
+  for (const Point& p : d.points) {
+    w.StartObject();
+    json::field(w, "index", p.index);
+    json::field(w, "name", p.name);
+    json::field(w, "dir", "runs/" + p.name);
+    json::key(w, "seed");
+    w.Uint64(p.seed);
+    json::field(w, "run_id", run_id_of(p.config_toml));
+    json::key(w, "values");
+    w.StartObject();
+    for (std::size_t a = 0; a < d.axes.size(); ++a) json::field(w, d.axes[a].key, d.axes[a].values[p.value[a]]);
+    w.EndObject();
+    w.EndObject();
   }
-  o << "  ]\n}\n";
-  return o.str();
+  w.EndArray();
+  w.EndObject();
+  return std::string(out.GetString(), out.GetSize()) + "\n";
 }
 
 void write_or_check_manifest(const Design& d, const fs::path& dir) {
