@@ -17,6 +17,7 @@
 #include <string>
 
 #include "benchmarks/bench_common.hpp"
+#include "sim/kernel.hpp"
 
 namespace {
 
@@ -106,6 +107,8 @@ int main(int argc, char** argv) {
   }
   int n = static_cast<int>(rest.size());
   benchmark::Initialize(&n, rest.data());
+  benchmark::AddCustomContext("kernel_variant", gs::kernel_variant());  // GS_KERNEL_VARIANT selects
+  benchmark::AddCustomContext("cpu", gs::cpu_model() + "; " + gs::cpu_flags());
   try {
     benchmark::RunSpecifiedBenchmarks();
   } catch (const std::exception& e) {

@@ -29,6 +29,7 @@
 #include "checkpoints/checkpoint.hpp"
 #include "sim/config.hpp"
 #include "sim/generate.hpp"
+#include "sim/kernel.hpp"
 #include "sim/measure.hpp"
 #include "sim/snapshot.hpp"
 #include "sim/system.hpp"
@@ -244,13 +245,14 @@ int main(int argc, char** argv) {
     std::printf("{\"code\": \"granular-sim\", \"grains\": %.0f, \"steps\": %lld, \"threads\": %d, \"seconds\": %.6g, "
                 "\"cpu_seconds\": %.6g, \"grain_steps_per_s\": %.6g, \"wall_bottom\": %.10g, \"wall_top\": %.10g, \"sigma_yy\": %.10g, "
                 "\"sigma_xx\": %.10g, \"sigma_yy_pairs\": %.10g, \"sigma_xx_pairs\": %.10g, \"coordination\": %.6g, "
-                "\"rebuilds\": %lld, \"pairs_per_grain\": %.4g, \"shared_pair_fraction\": %.4g}\n",
+                "\"rebuilds\": %lld, \"pairs_per_grain\": %.4g, \"shared_pair_fraction\": %.4g, "
+                "\"kernel_variant\": \"%s\"}\n",
                 n, steps, threads, seconds, cpu_seconds, rate, load.bottom, load.top, full.yy, full.xx, pairs.yy, pairs.xx,
                 gs::coordination(s), static_cast<long long>(s.rebuilds - rebuilds0),
-                static_cast<double>(s.pairs.size()) / n, shared);
+                static_cast<double>(s.pairs.size()) / n, shared, gs::kernel_variant());
   } else {
-    std::printf("%.0f grains, %lld steps, %d thread(s): %.4g s (CPU %.4g s), %.4g grain-steps/s\n", n, steps, threads,
-                seconds, cpu_seconds, rate);
+    std::printf("%.0f grains, %lld steps, %d thread(s), %s kernels: %.4g s (CPU %.4g s), %.4g grain-steps/s\n", n,
+                steps, threads, gs::kernel_variant(), seconds, cpu_seconds, rate);
     std::printf("wall loads [N/m]: bottom %.10g, top %.10g\n", load.bottom, load.top);
     std::printf("sigma_yy [Pa]: %.10g (grain-grain part %.10g); sigma_xx: %.10g (%.10g)\n", full.yy, pairs.yy,
                 full.xx, pairs.xx);

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "benchmarks/bench_common.hpp"
+#include "sim/kernel.hpp"
 #include "sim/measure.hpp"
 
 namespace {
@@ -96,6 +97,8 @@ int main(int argc, char** argv) {
   b->Unit(benchmark::kMicrosecond)->MinTime(2.0)->UseRealTime();
   int n = static_cast<int>(rest.size());
   benchmark::Initialize(&n, rest.data());
+  benchmark::AddCustomContext("kernel_variant", gs::kernel_variant());  // GS_KERNEL_VARIANT selects
+  benchmark::AddCustomContext("cpu", gs::cpu_model() + "; " + gs::cpu_flags());
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;
