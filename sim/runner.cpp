@@ -23,6 +23,7 @@
 #include "checkpoints/run_directory.hpp"
 #include "gs/version.hpp"
 #include "sim/generate.hpp"
+#include "sim/kernel.hpp"
 #include "sim/measure.hpp"
 #include "sim/packing_input.hpp"
 #include "sim/protocol.hpp"
@@ -477,7 +478,7 @@ int run_new(const Config& cfg, const fs::path& run_dir, const RunOptions& opt) {
   Driver driver(cfg, run_dir, info, opt);
   ckpt::Event started = make_event("run_started");
   started.with("producer", std::string(kProducer)).with("run_id", info.run_id).with("threads", static_cast<std::int64_t>(threads()))
-      .with("config", to_json(cfg));
+      .with("kernel_variant", std::string(kernel_variant())).with("cpu", cpu_model()).with("config", to_json(cfg));
   driver.journal().append(started);
 
   System s = start_system(cfg, std::move(packing));
@@ -547,7 +548,8 @@ int resume_run(const fs::path& run_dir, const RunOptions& opt) {
     }
     ckpt::Event e = make_event("run_resumed");
     e.with("checkpoint", name).with("cycle", r.protocol.cycle)
-        .with("step", r.system.step).with("threads", static_cast<std::int64_t>(threads()));
+        .with("step", r.system.step).with("threads", static_cast<std::int64_t>(threads()))
+        .with("kernel_variant", std::string(kernel_variant()));
     driver.journal().append(e);
     complete_journal(driver.journal(), name, from, r);
     if (r.protocol.phase == Phase::Finished) {

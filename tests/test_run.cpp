@@ -10,6 +10,7 @@
 #include "run_fixtures.hpp"
 #include "sim/parallel.hpp"
 #include "sim/protocol.hpp"
+#include "sim/kernel.hpp"
 #include "sim/runner.hpp"
 
 namespace fs = std::filesystem;
@@ -59,6 +60,13 @@ TEST_F(RunTest, FullProtocolWritesOneVerifiedCheckpointPerCycleAndAJournal) {
   expected.push_back("run_finished");
   EXPECT_EQ(types, expected);
   EXPECT_TRUE(fs::exists(*reference_ / "run.toml"));
+}
+
+TEST_F(RunTest, RunStartedRecordsTheKernelVariantAndTheCpu) {
+  const ckpt::Event started = ckpt::read_journal(*reference_ / "journal.jsonl").events.front();
+  ASSERT_EQ(started.type, "run_started");
+  EXPECT_EQ(std::get<std::string>(*started.find("kernel_variant")), kernel_variant());
+  EXPECT_EQ(std::get<std::string>(*started.find("cpu")), cpu_model());
 }
 
 TEST_F(RunTest, CycleCheckpointHoldsTwoBranchesOnTheStrainGridAndThePeak) {
