@@ -160,36 +160,36 @@ std::vector<std::int64_t> parse_point_list(const std::string& text, std::int64_t
 
 fs::path point_dir(const fs::path& dir, const Point& p) { return dir / "runs" / p.name; }
 
-Design parse_design(const std::string& text, const fs::path& file) {
-  const std::string fname = file.string();
-  Design d;
-  d.file = file;
-  d.text = text;
-  toml::table doc = parse_toml(text, fname);
+namespace {
+
+// "FILE: key 'sweep.KEY' WHAT"
+SweepError key_error(const std::string& fname, const std::string& key, const std::string& what) {
+  return SweepError(fname + ": key 'sweep." + key + "' " + what);
+}
+
+// The [sweep] table, taken out of the document (what remains is the base configuration's
+// sections), with every key known.
+toml::table take_sweep_table(toml::table& doc, const std::string& fname) {
   const toml::node* sweep_node = doc.get("sweep");
   if (!sweep_node || !sweep_node->is_table())
     throw SweepError(fname + ": missing table [sweep] (the design: packings or seeds, and [sweep.parameters]); "
                      "a plain configuration file is run with granular-sim run");
-  const toml::table sweep = *sweep_node->as_table();
+  toml::table sweep = *sweep_node->as_table();
   doc.erase("sweep");
-  const auto key_error = [&](const std::string& key, const std::string& what) {
-    return SweepError(fname + ": key 'sweep." + key + "' " + what);
-  };
   static const std::set<std::string> kKnown = {"name", "base", "packings", "seeds", "first_seed", "parameters"};
   for (const auto& [k, v] : sweep)
     if (!kKnown.count(std::string(k.str())))
-      throw key_error(std::string(k.str()), "is unknown: expected name, base, packings, seeds, first_seed, parameters");
+      throw key_error(fname, std::string(k.str()), "is unknown: expected name, base, packings, seeds, first_seed, parameters");
+  return sweep;
+}
 
-  d.name = file.stem().string();
-  if (const toml::node* n = sweep.get("name")) {
-    if (!n->is_string()) throw key_error("name", "must be a string");
-    d.name = n->as_string()->get();
-  }
-
-  // The base: an optional configuration file, overridden key by key by this file's sections.
+// The base configuration: sweep.base's file if given, overridden key by key by the sections
+// of the sweep file itself; valid on its own. Sets d.base_file.
+toml::table base_configuration(const toml::table& sweep, const toml::table& sections, const fs::path& file, Design& d) {
+  const std::string fname = file.string();
   toml::table base;
   if (const toml::node* n = sweep.get("base")) {
-    if (!n->is_string()) throw key_error("base", "must be a string (a configuration file, relative to " + fname + ")");
+    if (!n->is_string()) throw key_error(fname, "base", "must be a string (a configuration file, relative to " + fname + ")");
     fs::path b = n->as_string()->get();
     if (b.is_relative()) b = file.parent_path() / b;
     d.base_file = b.lexically_normal().string();
@@ -197,7 +197,7 @@ Design parse_design(const std::string& text, const fs::path& file) {
     parse_config(btext, d.base_file);  // its own errors name it
     base = parse_toml(btext, d.base_file);
   }
-  for (const auto& [section, node] : doc) {
+  for (const auto& [section, node] : sections) {
     const toml::table* t = node.as_table();
     if (!t) {  // let the configuration parser name it
       base.insert_or_assign(section, toml::table{});
@@ -205,92 +205,105 @@ Design parse_design(const std::string& text, const fs::path& file) {
     }
     for (const auto& [field, value] : *t) set_key(base, std::string(section.str()) + "." + std::string(field.str()), value);
   }
-  {
-    std::ostringstream os;
-    os << base;
-    parse_config(os.str(), fname);  // the base configuration by itself
-  }
+  std::ostringstream os;
+  os << base;
+  parse_config(os.str(), fname);  // the base configuration by itself
+  return base;
+}
 
-  // Packings.
+// The packings: sweep.seeds, or sweep.packings seeds from sweep.first_seed (default 1 of 1).
+std::vector<std::uint64_t> design_seeds(const toml::table& sweep, const std::string& fname) {
+  std::vector<std::uint64_t> seeds;
   const toml::node* packings = sweep.get("packings");
-  const toml::node* seeds = sweep.get("seeds");
-  if (packings && seeds) throw key_error("packings", "and sweep.seeds are both given: give one of them");
-  if (seeds) {
-    const toml::array* a = seeds->as_array();
-    if (!a || a->empty()) throw key_error("seeds", "must be a non-empty array of non-negative integers");
+  const toml::node* given = sweep.get("seeds");
+  if (packings && given) throw key_error(fname, "packings", "and sweep.seeds are both given: give one of them");
+  if (given) {
+    const toml::array* a = given->as_array();
+    if (!a || a->empty()) throw key_error(fname, "seeds", "must be a non-empty array of non-negative integers");
     for (const toml::node& s : *a) {
       if (!s.is_integer() || s.as_integer()->get() < 0)
-        throw key_error("seeds", "must be a non-empty array of non-negative integers, got " + node_text(s));
-      d.seeds.push_back(static_cast<std::uint64_t>(s.as_integer()->get()));
+        throw key_error(fname, "seeds", "must be a non-empty array of non-negative integers, got " + node_text(s));
+      seeds.push_back(static_cast<std::uint64_t>(s.as_integer()->get()));
     }
-    std::set<std::uint64_t> unique(d.seeds.begin(), d.seeds.end());
-    if (unique.size() != d.seeds.size()) throw key_error("seeds", "has a seed twice");
-  } else {
-    std::int64_t n = 1, first = 1;
-    if (packings) {
-      if (!packings->is_integer() || packings->as_integer()->get() < 1 || packings->as_integer()->get() > 100000)
-        throw key_error("packings", "= " + node_text(*packings) + ": expected an integer in [1, 100000] (packings per point)");
-      n = packings->as_integer()->get();
-    }
-    if (const toml::node* f = sweep.get("first_seed")) {
-      if (!f->is_integer() || f->as_integer()->get() < 0) throw key_error("first_seed", "must be a non-negative integer");
-      first = f->as_integer()->get();
-    }
-    for (std::int64_t k = 0; k < n; ++k) d.seeds.push_back(static_cast<std::uint64_t>(first + k));
+    std::set<std::uint64_t> unique(seeds.begin(), seeds.end());
+    if (unique.size() != seeds.size()) throw key_error(fname, "seeds", "has a seed twice");
+    return seeds;
   }
+  std::int64_t n = 1, first = 1;
+  if (packings) {
+    if (!packings->is_integer() || packings->as_integer()->get() < 1 || packings->as_integer()->get() > 100000)
+      throw key_error(fname, "packings", "= " + node_text(*packings) + ": expected an integer in [1, 100000] (packings per point)");
+    n = packings->as_integer()->get();
+  }
+  if (const toml::node* f = sweep.get("first_seed")) {
+    if (!f->is_integer() || f->as_integer()->get() < 0) throw key_error(fname, "first_seed", "must be a non-negative integer");
+    first = f->as_integer()->get();
+  }
+  for (std::int64_t k = 0; k < n; ++k) seeds.push_back(static_cast<std::uint64_t>(first + k));
+  return seeds;
+}
 
-  // Axes.
+// One entry of [sweep.parameters]: the key and its values, with the names the points get.
+Axis parse_axis(const std::string& given_key, const toml::node& v, const std::string& fname) {
+  std::string key = given_key;
+  // Unquoted dotted keys (packing.polydispersity = [...]) arrive as nested tables.
+  if (const toml::table* sub = v.as_table()) {
+    if (sub->size() != 1 || !sub->begin()->second.is_array())
+      throw key_error(fname, "parameters." + key, "must be \"section.key\" = [values]");
+    key += '.';
+    key += sub->begin()->first.str();
+  }
+  const toml::node& vals = v.is_table() ? v.as_table()->begin()->second : v;
+  const std::string where = "parameters.\"" + key + "\"";
+  if (!is_config_key(key)) throw key_error(fname, where, "is not a configuration key (granular-sim check --defaults lists them)");
+  if (key == "packing.seed") throw key_error(fname, where, "is not varied here: use sweep.packings or sweep.seeds");
+  const toml::array* a = vals.as_array();
+  if (!a || a->empty()) throw key_error(fname, where, "must be a non-empty array of values");
+  Axis ax;
+  ax.key = key;
+  const auto it = kLabels.find(key);
+  ax.label = it != kLabels.end() ? it->second : key.substr(key.find('.') + 1);
+  // Short value names (0.3) where they tell the values apart, exact ones (0.30000000000000004) where not.
+  for (bool exact : {false, true}) {
+    ax.values.clear();
+    ax.names.clear();
+    for (const toml::node& e : *a) {
+      if (e.is_array() || e.is_table()) throw key_error(fname, where, "must be an array of plain values, got " + node_text(e));
+      ax.values.push_back(node_text(e));
+      ax.names.push_back(value_name(e, exact));
+    }
+    std::set<std::string> unique(ax.names.begin(), ax.names.end());
+    if (unique.size() == ax.names.size()) break;
+    if (exact) throw key_error(fname, where, "has a value twice");
+  }
+  return ax;
+}
+
+// The axes of [sweep.parameters] in naming order (delta, mu, then the others by key); labels
+// that would collide fall back to the full key.
+std::vector<Axis> design_axes(const toml::table& sweep, const std::string& fname) {
+  std::vector<Axis> axes;
   if (const toml::node* p = sweep.get("parameters")) {
     const toml::table* t = p->as_table();
-    if (!t) throw key_error("parameters", "must be a table [sweep.parameters] of \"section.key\" = [values]");
-    for (const auto& [k, v] : *t) {
-      std::string key(k.str());
-      // Unquoted dotted keys (packing.polydispersity = [...]) arrive as nested tables.
-      if (const toml::table* sub = v.as_table()) {
-        if (sub->size() != 1 || !sub->begin()->second.is_array())
-          throw key_error("parameters." + key, "must be \"section.key\" = [values]");
-        key += "." + std::string(sub->begin()->first.str());
-      }
-      const toml::node& vals = v.is_table() ? v.as_table()->begin()->second : v;
-      if (!is_config_key(key))
-        throw key_error("parameters.\"" + key + "\"", "is not a configuration key (granular-sim check --defaults lists them)");
-      if (key == "packing.seed") throw key_error("parameters.\"packing.seed\"", "is not varied here: use sweep.packings or sweep.seeds");
-      const toml::array* a = vals.as_array();
-      if (!a || a->empty()) throw key_error("parameters.\"" + key + "\"", "must be a non-empty array of values");
-      Axis ax;
-      ax.key = key;
-      const auto it = kLabels.find(key);
-      ax.label = it != kLabels.end() ? it->second : key.substr(key.find('.') + 1);
-      for (bool exact : {false, true}) {
-        ax.values.clear();
-        ax.names.clear();
-        for (const toml::node& e : *a) {
-          if (e.is_array() || e.is_table())
-            throw key_error("parameters.\"" + key + "\"", "must be an array of plain values, got " + node_text(e));
-          ax.values.push_back(node_text(e));
-          ax.names.push_back(value_name(e, exact));
-        }
-        std::set<std::string> unique(ax.names.begin(), ax.names.end());
-        if (unique.size() == ax.names.size()) break;
-        if (exact) throw key_error("parameters.\"" + key + "\"", "has a value twice");
-      }
-      d.axes.push_back(std::move(ax));
-    }
+    if (!t) throw key_error(fname, "parameters", "must be a table [sweep.parameters] of \"section.key\" = [values]");
+    for (const auto& [k, v] : *t) axes.push_back(parse_axis(std::string(k.str()), v, fname));
   }
-  std::stable_sort(d.axes.begin(), d.axes.end(), [](const Axis& a, const Axis& b) {
+  std::stable_sort(axes.begin(), axes.end(), [](const Axis& a, const Axis& b) {
     return std::pair(axis_rank(a.key), a.key) < std::pair(axis_rank(b.key), b.key);
   });
-  {
-    std::set<std::string> labels;
-    for (const Axis& a : d.axes) labels.insert(a.label);
-    if (labels.size() != d.axes.size())
-      for (Axis& a : d.axes) {
-        a.label = a.key;
-        std::replace(a.label.begin(), a.label.end(), '.', '-');
-      }
-  }
+  std::set<std::string> labels;
+  for (const Axis& a : axes) labels.insert(a.label);
+  if (labels.size() != axes.size())
+    for (Axis& a : axes) {
+      a.label = a.key;
+      std::replace(a.label.begin(), a.label.end(), '.', '-');
+    }
+  return axes;
+}
 
-  // Points, seed-major, the last axis fastest.
+// The points, seed-major, the last axis fastest, each with its resolved configuration; the
+// design digest over every point's name and configuration.
+void make_points(Design& d, const toml::table& base, const std::string& fname) {
   std::size_t combos = 1;
   for (const Axis& a : d.axes) combos *= a.values.size();
   if (combos * d.seeds.size() > 1000000) throw SweepError(fname + ": the design has more than 10^6 points");
@@ -316,7 +329,9 @@ Design parse_design(const std::string& text, const fs::path& file) {
         // Re-parse the value text: the simplest faithful copy of one TOML value.
         const toml::table v = toml::parse("v = " + d.axes[a].values[p.value[a]]);
         set_key(t, d.axes[a].key, *v.get("v"));
-        p.name += d.axes[a].label + d.axes[a].names[p.value[a]] + "_";
+        p.name += d.axes[a].label;
+        p.name += d.axes[a].names[p.value[a]];
+        p.name += '_';
       }
       set_key(t, "packing.seed", toml::value<std::int64_t>(static_cast<std::int64_t>(seed)));
       char sn[32];
@@ -332,6 +347,26 @@ Design parse_design(const std::string& text, const fs::path& file) {
       d.points.push_back(std::move(p));
     }
   d.digest = hex128(XXH3_128bits_digest(h));
+}
+
+}  // namespace
+
+Design parse_design(const std::string& text, const fs::path& file) {
+  const std::string fname = file.string();
+  Design d;
+  d.file = file;
+  d.text = text;
+  toml::table doc = parse_toml(text, fname);
+  const toml::table sweep = take_sweep_table(doc, fname);
+  d.name = file.stem().string();
+  if (const toml::node* n = sweep.get("name")) {
+    if (!n->is_string()) throw key_error(fname, "name", "must be a string");
+    d.name = n->as_string()->get();
+  }
+  const toml::table base = base_configuration(sweep, doc, file, d);
+  d.seeds = design_seeds(sweep, fname);
+  d.axes = design_axes(sweep, fname);
+  make_points(d, base, fname);
   return d;
 }
 
