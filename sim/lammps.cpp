@@ -254,9 +254,8 @@ bool is_section(const std::string& w) {
   return std::find(std::begin(kSections), std::end(kSections), w) != std::end(kSections);
 }
 
-}  // namespace
-
-Packing read_lammps_packing(const std::string& path, const Config& c) {
+// The file's lines after the title, blank and comment-only lines left out.
+std::vector<Line> data_lines(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw PackingError(path + ": cannot open LAMMPS data file");
   std::vector<Line> lines;
@@ -273,12 +272,19 @@ Packing read_lammps_packing(const std::string& path, const Config& c) {
     if (words(l.text).empty()) continue;
     lines.push_back(std::move(l));
   }
-  const auto at = [&](int line) { return path + ":" + std::to_string(line) + ": "; };
+  return lines;
+}
 
-  // Header: counts and box, up to the first section keyword.
+std::string at(const std::string& path, int line) { return path + ":" + std::to_string(line) + ": "; }
+
+struct Header {
   long long atoms = -1;
   double lo[3] = {NAN, NAN, NAN}, hi[3] = {NAN, NAN, NAN};
-  std::size_t q = 0;
+};
+
+// The header, lines[0 .. q) up to the first section keyword: the atom count and the box.
+Header parse_header(const std::vector<Line>& lines, std::size_t& q, const std::string& path) {
+  Header h;
   for (; q < lines.size(); ++q) {
     const Line& l = lines[q];
     const auto w = words(l.text);
@@ -286,45 +292,78 @@ Packing read_lammps_packing(const std::string& path, const Config& c) {
     long long count;
     double a, b;
     if (w.size() == 2 && w[1] == "atoms" && integer(w[0], count)) {
-      if (count < 1) throw PackingError(at(l.number) + "expected a positive number of atoms");
-      atoms = count;
+      if (count < 1) throw PackingError(at(path, l.number) + "expected a positive number of atoms");
+      h.atoms = count;
     } else if (w.size() >= 2 && integer(w[0], count) && !number(w[1], a)) {
       continue;  // another count (atom types, bonds, ...): not needed for a packing
     } else if (w.size() == 4 && number(w[0], a) && number(w[1], b) && w[2].size() == 3 &&
                w[3].size() == 3 && w[2][1] == 'l' && w[3][1] == 'h' && w[2][0] == w[3][0] &&
                w[2][0] >= 'x' && w[2][0] <= 'z') {
       const int axis = w[2][0] - 'x';
-      if (!(a < b)) throw PackingError(at(l.number) + w[2] + " must be below " + w[3]);
-      lo[axis] = a;
-      hi[axis] = b;
+      if (!(a < b)) throw PackingError(at(path, l.number) + w[2] + " must be below " + w[3]);
+      h.lo[axis] = a;
+      h.hi[axis] = b;
     } else if (w.size() >= 4 && w[w.size() - 3] == "xy") {
-      throw PackingError(at(l.number) + "a triclinic box (xy xz yz) is not a packing of this code: the "
+      throw PackingError(at(path, l.number) + "a triclinic box (xy xz yz) is not a packing of this code: the "
                          "box must be rectangular, periodic in x and closed by walls in y");
     } else {
-      throw PackingError(at(l.number) + "unrecognised header line '" + l.text +
+      throw PackingError(at(path, l.number) + "unrecognised header line '" + l.text +
                          "' (expected e.g. 'N atoms', 'xlo xhi', 'ylo yhi', 'zlo zhi')");
     }
   }
-  if (atoms < 0) throw PackingError(path + ": header has no 'N atoms' line");
+  if (h.atoms < 0) throw PackingError(path + ": header has no 'N atoms' line");
   for (int axis = 0; axis < 2; ++axis)
-    if (std::isnan(lo[axis]))
+    if (std::isnan(h.lo[axis]))
       throw PackingError(path + ": header has no '" + std::string(1, char('x' + axis)) + "lo " +
                          std::string(1, char('x' + axis)) + "hi' line");
+  return h;
+}
 
-  // Sections: each keyword line is followed by its entries (one per atom for Atoms and
-  // Velocities); only Atoms is kept.
-  struct Atom {
-    long long id;
-    double x, y, r;
-    int line;
-  };
+struct Atom {
+  long long id;
+  double x, y, r;  // x from the box's left edge [m]
+  int line;
+};
+
+// One line of an Atoms section of atom_style sphere: id type diameter density x y z [ix iy iz].
+Atom parse_atom(const Line& l, const Header& h, const std::string& path) {
+  const auto w = words(l.text);
+  const std::string where = at(path, l.number);
+  if (w.size() != 7 && w.size() != 10)
+    throw PackingError(where + std::to_string(w.size()) + " columns, expected an atom of atom_style sphere: "
+                       "id type diameter density x y z [ix iy iz] (7 or 10)");
+  // The integer columns: id, type and the image flags (parsed, then ignored: wrapped, x is
+  // the same place whatever image it is in).
+  static const std::pair<std::size_t, const char*> kIntegers[] = {
+      {0, "id"}, {1, "type"}, {7, "ix"}, {8, "iy"}, {9, "iz"}};
+  long long id = 0;
+  for (const auto& [col, column] : kIntegers) {
+    long long v;
+    if (col >= w.size()) break;
+    if (!integer(w[col], v))
+      throw PackingError(where + "column " + std::to_string(col + 1) + " (" + column + "): '" + w[col] +
+                         "' is not an integer");
+    if (col == 0) id = v;
+  }
+  const double dia = parse_field(w[2], 3, "diameter", where);
+  parse_field(w[3], 4, "density", where);  // ignored, but a number of the file
+  const double x = parse_field(w[4], 5, "x", where), y = parse_field(w[5], 6, "y", where);
+  const double z = parse_field(w[6], 7, "z", where);
+  if (id < 1) throw PackingError(where + "atom ID must be positive");
+  if (z != 0.0) throw PackingError(where + "z = " + w[6] + ": a 2D packing needs z = 0");
+  return {id, x - h.lo[0], y, 0.5 * dia, l.number};
+}
+
+// The sections after the header, lines[q ..): each keyword line is followed by its entries
+// (one per atom for Atoms and Velocities); only the atoms are kept, in the order of their IDs.
+std::vector<Atom> parse_atoms(const std::vector<Line>& lines, std::size_t q, const Header& h, const std::string& path) {
   std::vector<Atom> read;
   bool have_atoms = false;
   while (q < lines.size()) {
     const Line& head = lines[q];
     const std::string name = words(head.text)[0];
     if (!is_section(name) || words(head.text).size() != 1)
-      throw PackingError(at(head.number) + "expected a section keyword (Atoms, Velocities, ...), found '" +
+      throw PackingError(at(path, head.number) + "expected a section keyword (Atoms, Velocities, ...), found '" +
                          head.text + "'");
     ++q;
     if (name == "Masses") {
@@ -332,60 +371,41 @@ Packing read_lammps_packing(const std::string& path, const Config& c) {
       continue;
     }
     if (name != "Atoms" && name != "Velocities")
-      throw PackingError(at(head.number) + "section " + name + " is not part of a packing of disks "
+      throw PackingError(at(path, head.number) + "section " + name + " is not part of a packing of disks "
                          "(atom_style sphere: Atoms, Velocities)");
     const bool atoms_section = name == "Atoms";
     if (atoms_section && !head.comment.empty() && head.comment != "sphere")
-      throw PackingError(at(head.number) + "atom style '" + head.comment +
+      throw PackingError(at(path, head.number) + "atom style '" + head.comment +
                          "': expected sphere (id type diameter density x y z)");
-    if (atoms_section && have_atoms) throw PackingError(at(head.number) + "a second Atoms section");
-    for (long long k = 0; k < atoms; ++k, ++q) {
+    if (atoms_section && have_atoms) throw PackingError(at(path, head.number) + "a second Atoms section");
+    for (long long k = 0; k < h.atoms; ++k, ++q) {
       if (q >= lines.size() || (is_section(words(lines[q].text)[0])))
         throw PackingError(path + ": " + name + " (line " + std::to_string(head.number) + ") has " +
-                           std::to_string(k) + " entries, the header says " + std::to_string(atoms) + " atoms");
-      if (!atoms_section) continue;
-      const Line& l = lines[q];
-      const auto w = words(l.text);
-      const std::string where = at(l.number);
-      if (w.size() != 7 && w.size() != 10)
-        throw PackingError(where + std::to_string(w.size()) + " columns, expected an atom of atom_style sphere: "
-                           "id type diameter density x y z [ix iy iz] (7 or 10)");
-      // The integer columns: id, type and the image flags (parsed, then ignored: wrapped, x is
-      // the same place whatever image it is in).
-      static const std::pair<std::size_t, const char*> kIntegers[] = {
-          {0, "id"}, {1, "type"}, {7, "ix"}, {8, "iy"}, {9, "iz"}};
-      long long id = 0;
-      for (const auto& [col, column] : kIntegers) {
-        long long v;
-        if (col >= w.size()) break;
-        if (!integer(w[col], v))
-          throw PackingError(where + "column " + std::to_string(col + 1) + " (" + column + "): '" + w[col] +
-                             "' is not an integer");
-        if (col == 0) id = v;
-      }
-      const double dia = parse_field(w[2], 3, "diameter", where);
-      parse_field(w[3], 4, "density", where);  // ignored, but a number of the file
-      const double x = parse_field(w[4], 5, "x", where), y = parse_field(w[5], 6, "y", where);
-      const double z = parse_field(w[6], 7, "z", where);
-      if (id < 1) throw PackingError(where + "atom ID must be positive");
-      if (z != 0.0) throw PackingError(where + "z = " + w[6] + ": a 2D packing needs z = 0");
-      read.push_back({id, x - lo[0], y, 0.5 * dia, l.number});
+                           std::to_string(k) + " entries, the header says " + std::to_string(h.atoms) + " atoms");
+      if (atoms_section) read.push_back(parse_atom(lines[q], h, path));
     }
     if (atoms_section) have_atoms = true;
   }
   if (!have_atoms) throw PackingError(path + ": no Atoms section");
-
   std::stable_sort(read.begin(), read.end(), [](const Atom& a, const Atom& b) { return a.id < b.id; });
   for (std::size_t k = 1; k < read.size(); ++k)
     if (read[k].id == read[k - 1].id)
-      throw PackingError(at(read[k].line) + "atom ID " + std::to_string(read[k].id) + " repeats line " +
+      throw PackingError(at(path, read[k].line) + "atom ID " + std::to_string(read[k].id) + " repeats line " +
                          std::to_string(read[k - 1].line));
+  return read;
+}
 
-  const double width = hi[0] - lo[0];
+}  // namespace
+
+Packing read_lammps_packing(const std::string& path, const Config& c) {
+  const std::vector<Line> lines = data_lines(path);
+  std::size_t q = 0;
+  const Header h = parse_header(lines, q, path);
+  const std::vector<Atom> read = parse_atoms(lines, q, h, path);
   Packing p;
-  p.walls.width = width;
-  p.walls.y_bottom = lo[1];
-  p.walls.y_top = hi[1];
+  p.walls.width = h.hi[0] - h.lo[0];
+  p.walls.y_bottom = h.lo[1];
+  p.walls.y_top = h.hi[1];
   p.origin.file = path;
   p.origin.label = "atom";
   p.origin.box = "the file's box: xlo xhi, ylo yhi";
