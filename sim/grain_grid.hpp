@@ -36,10 +36,7 @@ class GrainGrid {
     for (int q = 0; q < nc; ++q)
       for (int yy = std::max(0, cy - 1); yy <= std::min(ny_ - 1, cy + 1); ++yy)
         for (std::int32_t k : cells_[columns[q] + nx_ * yy]) {
-          double dx = x - g.x[k];
-          if (dx > 0.5 * width_) dx -= width_;
-          if (dx < -0.5 * width_) dx += width_;
-          if (!f(k, dx, y - g.y[k])) return false;
+          if (!f(k, periodic_dx(x - g.x[k], width_), y - g.y[k])) return false;
         }
     return true;
   }

@@ -22,12 +22,6 @@ namespace gs {
 
 namespace {
 
-double minimum_image(double dx, double width) {
-  if (dx > 0.5 * width) return dx - width;
-  if (dx < -0.5 * width) return dx + width;
-  return dx;
-}
-
 // The walls' velocities of the phase that comes after the protocol state p.
 void phase_motion(const ProtocolState& p, CompareStart& out) {
   const double w = 0.5 * p.strain_rate * p.height0;
@@ -85,7 +79,7 @@ Deviation deviation(const System& a, const System& b) {
   const Grains& gb = b.grains;
   const double W = a.walls.width;
   for (std::size_t k = 0; k < ga.size(); ++k) {
-    d.position = std::max(d.position, std::hypot(minimum_image(ga.x[k] - gb.x[k], W), ga.y[k] - gb.y[k]));
+    d.position = std::max(d.position, std::hypot(periodic_dx(ga.x[k] - gb.x[k], W), ga.y[k] - gb.y[k]));
     d.velocity = std::max(d.velocity, std::hypot(ga.vx[k] - gb.vx[k], ga.vy[k] - gb.vy[k]));
     d.spin = std::max(d.spin, ga.radius[k] * std::fabs(ga.omega[k] - gb.omega[k]));
     // Wall contacts: normal and tangential force of each grain's two walls.

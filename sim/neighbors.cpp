@@ -16,13 +16,6 @@ namespace gs {
 
 namespace {
 
-// Periodic minimum image of a separation along x.
-inline double minimum_image(double dx, double width) {
-  if (dx > 0.5 * width) return dx - width;
-  if (dx < -0.5 * width) return dx + width;
-  return dx;
-}
-
 struct CellGrid {
   int nx = 1, ny = 1;
   double cw = 0, ch = 0, y0 = 0;
@@ -91,7 +84,7 @@ void build_neighbors(System& s) {
         for (std::int32_t q = g.start[c]; q < g.start[c + 1]; ++q) {
           const std::int32_t b = g.grains[q];
           if (b <= static_cast<std::int32_t>(a)) continue;
-          const double dx = minimum_image(gr.x[a] - gr.x[b], W);
+          const double dx = periodic_dx(gr.x[a] - gr.x[b], W);
           const double dy = gr.y[a] - gr.y[b];
           const double cut = gr.radius[a] + gr.radius[b] + skin;
           if (dx * dx + dy * dy < cut * cut) partners.push_back(b);
@@ -299,7 +292,7 @@ SkinFlags exact_skin_flags(const System& s) {
   bool moved = false, near = false;
   double v2 = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    const double dx = minimum_image(gr.x[k] - s.x_ref[k], s.walls.width);
+    const double dx = periodic_dx(gr.x[k] - s.x_ref[k], s.walls.width);
     const double dy = gr.y[k] - s.y_ref[k];
     const double d2 = dx * dx + dy * dy;
     moved = moved || d2 > limit;

@@ -28,6 +28,14 @@ struct Grains {
 };
 
 // The two flat walls bounding the box in y. Their motion is prescribed by the protocol.
+// Periodic minimum image of a separation along x (width W), for |dx| < W: the pair kernel's
+// expression, the one every caller uses so that all agree to the bit.
+inline double periodic_dx(double dx, double W) {
+  const double hw = 0.5 * W;
+  dx = dx > hw ? dx - W : dx;
+  return dx < -hw ? dx + W : dx;
+}
+
 struct Walls {
   double width = 0;                // periodic length in x, W [m]
   double y_bottom = 0, y_top = 0;  // [m]

@@ -34,13 +34,6 @@ struct PairList {
   std::size_t size() const { return i.size(); }
 };
 
-// Periodic minimum image of a separation along x (width W): the pair kernel's expression.
-inline double periodic_dx(double dx, double W) {
-  const double hw = 0.5 * W;
-  dx = dx > hw ? dx - W : dx;
-  return dx < -hw ? dx + W : dx;
-}
-
 // Centre distance d and unit normal n = (dx, dy) / d from j to i, one division for both
 // components: the pair kernel's expressions, shared so every caller gets the same bits.
 struct PairNormal {

@@ -170,6 +170,8 @@ TEST(SpatialSort, RowsFollowTheZCurveAndColumnsMoveTogether) {
     // Quadrant q = 0..3 in Z order: (x low, y low), (x high, y low), (x low, y high), (x high, y high).
     const int q = (cx >= 16 ? 1 : 0) + (cy >= 16 ? 2 : 0);
     EXPECT_EQ(r / 256, q) << "row " << r << " cell (" << cx << ", " << cy << ")";
-    if (r < 64) EXPECT_TRUE(cx < 8 && cy < 8) << "row " << r;
+    if (r < 64) {
+      EXPECT_TRUE(cx < 8 && cy < 8) << "row " << r;
+    }
   }
 }
