@@ -92,3 +92,10 @@ endforeach()
 if(TARGET test_one_writer)
   add_dependencies(test_one_writer granular-sim granular-analyze)
 endif()
+
+# The XDMF sidecars opened by ParaView's own reader (pvbatch under xvfb-run), with a rendered
+# PNG of force chains; skipped (exit 77, saying how to install it) without ParaView.
+add_test(NAME paraview.xdmf
+         COMMAND ${GS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_paraview.py --sim $<TARGET_FILE:granular-sim>
+                 --png ${CMAKE_CURRENT_BINARY_DIR}/paraview-force-chains.png)
+set_tests_properties(paraview.xdmf PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
