@@ -7,8 +7,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "checkpoints/checkpoint.hpp"
+#include "checkpoints/journal.hpp"
+#include "checkpoints/run_directory.hpp"
 #include "gs/version.hpp"
 #include "sim/config.hpp"
 #include "sim/generate.hpp"
@@ -18,6 +21,8 @@
 #include "sim/packing_input.hpp"
 #include "sim/runner.hpp"
 #include "sim/tile.hpp"
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -66,6 +71,39 @@ int compare_integrators(const std::string& input, const std::string& time, const
     std::cout << "  written: " << out << "\n";
   }
   return 0;
+}
+
+// The analyzer as the user would call it from here: beside this binary when installed (by its
+// name if that directory is on PATH), else the build tree's analyzer/granular-analyze.
+std::string analyzer_command() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return "granular-analyze";
+  const fs::path dir = self.parent_path();
+  for (const fs::path& candidate : {dir / "granular-analyze", dir.parent_path() / "analyzer" / "granular-analyze"}) {
+    if (!fs::exists(candidate, ec)) continue;
+    if (const char* path = std::getenv("PATH"); path && candidate.parent_path() == dir) {
+      std::stringstream dirs(path);
+      for (std::string d; std::getline(dirs, d, ':');)
+        if (fs::equivalent(d, dir, ec)) return "granular-analyze";
+    }
+    const std::string absolute = candidate.lexically_normal().string();
+    const std::string relative = fs::relative(candidate, fs::current_path(ec), ec).string();
+    return ec || relative.empty() || relative.size() >= absolute.size() ? absolute : relative;
+  }
+  return "granular-analyze";
+}
+
+// After a run that finished, the command that analyses it.
+int suggest_analysis(int code, const fs::path& run_dir, const gs::RunOptions& opt) {
+  if (code != 0 || !opt.progress) return code;
+  const fs::path journal = run_dir / gs::ckpt::kJournalFile;
+  const auto events = gs::ckpt::read_journal(journal).events;
+  if (!events.empty() && events.back().type == "run_finished")
+    std::cout << "next: " << analyzer_command() << " " << run_dir.string()
+              << "   (the paper's measures and figures into " << (run_dir / "analysis").string()
+              << "; docs/ANALYSIS.md)\n";
+  return code;
 }
 
 }  // namespace
@@ -166,9 +204,9 @@ int main(int argc, char** argv) {
     opt.progress = !quiet;
     if (*run) {
       const gs::Config cfg = config_path.empty() ? gs::Config{} : gs::load_config(config_path);
-      return gs::run_new(cfg, out_dir, opt);
+      return suggest_analysis(gs::run_new(cfg, out_dir, opt), out_dir, opt);
     }
-    if (*resume) return gs::resume_run(run_dir, opt);
+    if (*resume) return suggest_analysis(gs::resume_run(run_dir, opt), run_dir, opt);
     if (*compare) {
       gs::set_threads(threads);
       return compare_integrators(compare_input, compare_time, compare_out, compare_opt);

@@ -154,3 +154,24 @@ TEST(Cli, AFileSizeLimitEndsTheRunWithExitOneAndKeepsItResumable) {
   EXPECT_TRUE(fs::exists(run / "checkpoints" / "cycle-0002.h5"));
   fs::remove_all(d);
 }
+
+TEST(Cli, AFinishedRunEndsByNamingTheAnalyzerCommand) {
+  // The next step printed as a command that works from here: the build tree's analyzer, and
+  // the run directory as given. A run stopped early says how to continue it instead.
+  const fs::path d = scratch("next");
+  const fs::path cfg = write(d, "small.toml",
+                             "[packing]\ngrains = 60\nwidth = 15.0\nheight = 30.0\n"
+                             "[compaction]\nwall_speed = 10.0\nrelax_max_time = 0.003\n"
+                             "[loading]\ninertial_number = 1e-2\nsamples_per_branch = 20\nmax_cycles = 2\nmin_cycles = 2\n");
+  const Result stopped = sim("run " + cfg.string() + " --out " + (d / "run").string() + " --max-cycles 1");
+  ASSERT_EQ(stopped.code, 0) << stopped.output;
+  EXPECT_EQ(stopped.output.find("next: "), std::string::npos) << stopped.output;
+  const Result done = sim("resume " + (d / "run").string());
+  ASSERT_EQ(done.code, 0) << done.output;
+  const auto at = done.output.find("next: ");
+  ASSERT_NE(at, std::string::npos) << done.output;
+  const std::string command = done.output.substr(at + 6, done.output.find(' ', at + 6) - at - 6);
+  EXPECT_TRUE(fs::exists(command) || command == "granular-analyze") << command;
+  EXPECT_NE(done.output.find("granular-analyze " + (d / "run").string()), std::string::npos) << done.output;
+  fs::remove_all(d);
+}
