@@ -22,6 +22,7 @@
 #include <fstream>
 #include <iterator>
 #include <memory>
+#include <optional>
 #include <type_traits>
 #include <utility>
 
@@ -126,6 +127,17 @@ std::int64_t Group::integer(const std::string& name, const std::string& where) c
 
 const std::string& Group::text(const std::string& name, const std::string& where) const {
   return attribute_as<std::string>(*this, name, where, "string");
+}
+
+std::string Group::unit(const std::string& name) const {
+  if (columns.count(name)) {
+    const auto u = units.find(name);
+    return u == units.end() ? std::string() : u->second;
+  }
+  const auto a = attributes.find(name + kUnitsSuffix);
+  if (a == attributes.end()) return {};
+  const auto* s = std::get_if<std::string>(&a->second);
+  return s ? *s : std::string();
 }
 
 const Group& Checkpoint::group(const std::string& path) const {
@@ -363,8 +375,10 @@ void write_attributes(hid_t loc, const std::string& where,
   }
 }
 
-void write_column(hid_t group, const std::string& name, const Column& column,
-                  const std::string& label, const CreationProperties& props, const Site& site) {
+// A column and, when it has one, its unit as the dataset's `units` attribute.
+void write_column(hid_t group, const std::string& name, const Column& column, const std::string& label,
+                  const std::string* unit, const std::string& unit_label, const CreationProperties& props,
+                  const Site& site) {
   std::visit(
       [&](const auto& v) {
         using T = typename std::decay_t<decltype(v)>::value_type;
@@ -380,6 +394,7 @@ void write_column(hid_t group, const std::string& name, const Column& column,
         if (!v.empty())
           site.ok(H5Dwrite(d.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), label,
                   "cannot write dataset");
+        if (unit) write_attribute(d.get(), kUnitsAttribute, *unit, unit_label, site);
       },
       column);
 }
@@ -411,10 +426,15 @@ void write_group(hid_t root, const std::string& path, const Group& g,
   const std::string where = "/" + path;
   Handle group = open_or_create_group(root, path, props, site);
   write_attributes(group.get(), where, g.attributes, site);
+  for (const auto& [name, unit] : g.units)
+    if (!g.columns.count(name))
+      site.fail(dataset_label(where, name), "has a unit (" + unit + ") but no column");
   for (const auto& [name, column] : g.columns) {
     const std::string label = dataset_label(where, name);
     check_object_name(name, label, site);
-    write_column(group.get(), name, column, label, props, site);
+    const auto unit = g.units.find(name);
+    write_column(group.get(), name, column, label, unit == g.units.end() ? nullptr : &unit->second,
+                 attribute_label(join_path(where, name), kUnitsAttribute), props, site);
   }
 }
 
@@ -587,6 +607,18 @@ Column read_column(hid_t dataset, const std::string& label, const Site& site) {
   return read_values<std::int64_t>(dataset, H5T_NATIVE_INT64, n, label, site);
 }
 
+// A dataset's `units` attribute, when it has one (version 1 files do not); its other
+// attributes are not part of the contract and are ignored.
+std::optional<std::string> read_unit(hid_t dataset, const std::string& dataset_path, const Site& site) {
+  const std::string label = attribute_label(dataset_path, kUnitsAttribute);
+  const htri_t exists = H5Aexists(dataset, kUnitsAttribute);
+  site.ok(exists, label, "cannot look up attribute");
+  if (exists == 0) return std::nullopt;
+  Attribute a = read_attribute(dataset, kUnitsAttribute, label, site);
+  if (auto* s = std::get_if<std::string>(&a)) return std::move(*s);
+  site.fail(label, std::string("expected a string, found ") + type_name(a));
+}
+
 // Reads the group at `path` ("" = root) and everything below it into c.groups. A group is
 // listed when it holds something or is a leaf; pure parents ("state") are implied by
 // their children, which makes read() the inverse of write_atomic().
@@ -608,6 +640,7 @@ void read_tree(hid_t group, const std::string& path, Checkpoint& c, const Site& 
       case H5I_DATASET:
         if (path.empty()) site.fail("dataset " + child, "unexpected at the root (columns live in groups)");
         g.columns.emplace(link.name, read_column(object.get(), "dataset " + child, site));
+        if (auto unit = read_unit(object.get(), child, site)) g.units.emplace(link.name, std::move(*unit));
         break;
       default: site.fail("object " + child, "unexpected object (expected a group or a dataset)");
     }

@@ -14,7 +14,12 @@
 namespace gs::ckpt {
 
 inline constexpr const char* kFormatName = "granular-solids-checkpoint";
-inline constexpr std::int64_t kFormatVersion = 1;
+inline constexpr std::int64_t kFormatVersion = 2;
+// Version 2 put a unit on every dataset (its `units` attribute) and beside every float64
+// attribute (`NAME_units`), and writes NaN where version 1 wrote -1 for "no value yet"
+// (/state/protocol last_loop_distance). read() accepts 1..kFormatVersion.
+inline constexpr const char* kUnitsAttribute = "units";  // on each dataset
+inline constexpr const char* kUnitsSuffix = "_units";     // NAME_units beside attribute NAME
 
 using Column = std::variant<std::vector<double>, std::vector<std::int64_t>>;
 using Attribute = std::variant<double, std::int64_t, std::string>;
@@ -23,6 +28,9 @@ using Attribute = std::variant<double, std::int64_t, std::string>;
 struct Group {
   std::map<std::string, Column> columns;
   std::map<std::string, Attribute> attributes;
+  // column name -> its unit ("m", "N/m", "1"), the dataset's `units` attribute. Every column
+  // of a version-2 checkpoint has one (checkpoints/schema.hpp); version-1 files have none.
+  std::map<std::string, std::string> units;
 
   // Typed access that throws CheckpointError naming the group and dataset when missing or
   // of the wrong type. `where` is the group path used in messages (e.g. "/state/grains").
@@ -31,6 +39,9 @@ struct Group {
   double real(const std::string& name, const std::string& where) const;
   std::int64_t integer(const std::string& name, const std::string& where) const;
   const std::string& text(const std::string& name, const std::string& where) const;
+  // The unit of column or attribute `name` ("" when the file gives none): the column's
+  // `units` attribute, else the attribute NAME_units.
+  std::string unit(const std::string& name) const;
 
   bool empty() const { return columns.empty() && attributes.empty(); }
 };
@@ -59,8 +70,9 @@ class CheckpointError : public std::runtime_error {
 };
 
 // XXH3-128 over a canonical byte stream of every root attribute except state_digest and every
-// group, attribute and column in name order (type tag, length and little-endian bytes), as
-// 32 lower-case hex digits. Independent of HDF5 layout, so equal content means equal digest.
+// group, attribute and column in name order (type tag, length and little-endian bytes; a
+// column's unit right after the column), as 32 lower-case hex digits. Independent of HDF5
+// layout, so equal content means equal digest.
 std::string digest(const Checkpoint& c);
 
 // Write atomically: PATH.tmp is written, flushed and fsynced, then renamed over PATH and the

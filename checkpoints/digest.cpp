@@ -18,8 +18,9 @@ namespace gs::ckpt {
 // Digest: XXH3-128 over a canonical, self-delimiting byte stream (docs/CHECKPOINT.md).
 // Every item is  u64 name length | name bytes | u8 tag | u64 payload length | payload,
 // integers little-endian. Root attributes (minus state_digest) come first, then for every
-// non-empty group a 'G' item named by its path followed by its attributes and its columns,
-// everything in byte-wise name order (the order of std::map).
+// non-empty group a 'G' item named by its path followed by its attributes and its columns
+// (each column followed by a 'u' item holding its unit, when it has one), everything in
+// byte-wise name order (the order of std::map).
 
 namespace {
 
@@ -29,6 +30,7 @@ constexpr char kTagString = 's';
 constexpr char kTagFloatColumn = 'F';
 constexpr char kTagIntegerColumn = 'I';
 constexpr char kTagGroup = 'G';
+constexpr char kTagUnit = 'u';  // a column's unit, right after the column (format 2)
 
 class DigestStream {
  public:
@@ -55,6 +57,11 @@ class DigestStream {
       item(name, kTagString, s.size());
       bytes(s.data(), s.size());
     }
+  }
+
+  void unit(const std::string& name, const std::string& u) {
+    item(name, kTagUnit, u.size());
+    bytes(u.data(), u.size());
   }
 
   void column(const std::string& name, const Column& c) {
@@ -117,7 +124,12 @@ std::string digest(const Checkpoint& c) {
     if (g.empty()) continue;
     s.item(path, kTagGroup, 0);
     for (const auto& [name, a] : g.attributes) s.attribute(name, a);
-    for (const auto& [name, col] : g.columns) s.column(name, col);
+    for (const auto& [name, col] : g.columns) {
+      s.column(name, col);
+      // A unit is content: a reader converts with it. Version-1 files have none, so their
+      // stream is what it always was.
+      if (const auto u = g.units.find(name); u != g.units.end()) s.unit(name, u->second);
+    }
   }
   return s.hex();
 }

@@ -111,8 +111,12 @@ void attributes(std::ostream& out, const std::string& path, const Group& g, std:
     for (const char* s : skip) structural = structural || name == s;
     if (structural || length(column) != rows) continue;
     out << "      <Attribute Name=\"" << escape_xml(name) << "\" AttributeType=\"Scalar\" Center=\""
-        << center << "\">\n"
-        << "        " << data_item(ctx.h5, path + "/" + name, column) << "\n"
+        << center << "\">\n";
+    // The column's unit as XDMF's key-value element, which the format allows inside any
+    // element (docs/CHECKPOINT.md, "Viewing in ParaView").
+    if (const auto unit = g.units.find(name); unit != g.units.end())
+      out << "        <Information Name=\"units\" Value=\"" << escape_xml(unit->second) << "\"/>\n";
+    out << "        " << data_item(ctx.h5, path + "/" + name, column) << "\n"
         << "      </Attribute>\n";
   }
 }

@@ -234,7 +234,7 @@ Comparison compare_integrators(const CompareStart& start, const CompareOptions& 
 namespace {
 
 std::string num(double x, const char* fmt = "%.3e") {
-  if (!std::isfinite(x)) return "nan";
+  if (!std::isfinite(x)) return "-";  // a value that does not exist, as everywhere on the console
   char buf[64];
   std::snprintf(buf, sizeof buf, fmt, x);
   return buf;

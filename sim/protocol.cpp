@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -11,6 +12,13 @@
 #include "sim/stationarity.hpp"
 
 namespace gs {
+namespace {
+
+// A value that does not exist yet (the first cycle's loop distance): NaN in the checkpoint,
+// null in the journal.
+constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
+
+}  // namespace
 
 const char* phase_name(Phase p) {
   switch (p) {
@@ -383,7 +391,7 @@ ckpt::Event Protocol::cycle_completed_event(const System& s) {
     for (std::size_t k = 0; k < loop.size(); ++k) sum += (loop[k] - st_.previous_loop[k]) * (loop[k] - st_.previous_loop[k]);
     st_.last_loop_distance = std::sqrt(sum / static_cast<double>(loop.size())) / peak;
   } else {
-    st_.last_loop_distance = -1.0;
+    st_.last_loop_distance = kNoValue;  // no earlier loop on this grid: null in the journal
   }
   st_.previous_loop = loop;
   const std::size_t S = static_cast<std::size_t>(cfg_.loading.samples_per_branch);
@@ -396,7 +404,7 @@ ckpt::Event Protocol::cycle_completed_event(const System& s) {
   // at the peak and at half the maximum strain of the loading branch.
   const auto inertial = [&](const Sample& m) {
     const double P = 0.5 * (m.sigma_xx + m.sigma_yy);
-    return P > 0 ? m.strain_rate * 2.0 * cfg_.packing.mean_radius * std::sqrt(cfg_.packing.density / P) : -1.0;
+    return P > 0 ? m.strain_rate * 2.0 * cfg_.packing.mean_radius * std::sqrt(cfg_.packing.density / P) : kNoValue;
   };
   ckpt::Event e = make_event("cycle_completed");
   e.with("cycle", st_.cycle)
@@ -406,8 +414,8 @@ ckpt::Event Protocol::cycle_completed_event(const System& s) {
       .with("loop_area", area)
       .with("loop_distance", st_.last_loop_distance)
       .with("residual_porosity", smp.back().porosity)
-      .with("inertial_number_peak", smp.size() > S ? inertial(smp[S]) : -1.0)
-      .with("inertial_number_mid", smp.size() > S / 2 ? inertial(smp[S / 2]) : -1.0);
+      .with("inertial_number_peak", smp.size() > S ? inertial(smp[S]) : kNoValue)
+      .with("inertial_number_mid", smp.size() > S / 2 ? inertial(smp[S / 2]) : kNoValue);
   return e;
 }
 

@@ -6,6 +6,7 @@
 // with its events, and the runner (runner.hpp) persists them.
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -52,7 +53,7 @@ struct ProtocolState {
   double height0 = 0, center = 0, strain_rate = 0;
   std::int64_t branch_steps = 0;   // steps of a branch at the constant rate of P_ref
   std::int64_t interval = 0, interval_start = 0, interval_steps = 0;
-  double last_loop_distance = -1;  // < 0 before two loops exist
+  double last_loop_distance = std::numeric_limits<double>::quiet_NaN();  // NaN before two loops exist
   std::vector<double> previous_loop;  // sigma_yy of the last complete loop [Pa]
   // Per completed cycle, in cycle order (entry k - 1 is cycle k): the series of the
   // statistical limit-cycle test (sim/stationarity.hpp).

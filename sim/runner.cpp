@@ -344,10 +344,19 @@ class Driver {
       view_.line("cycle  sigma_yy_peak[Pa]  loop_distance  loop_area[J/m3]  residual_porosity  I_peak     checkpoint");
       return;
     }
+    // A value that does not exist (the first cycle's loop distance) prints as "-".
+    const auto cell = [&](const char* key, int width, const char* format) {
+      const double v = number(e, key);
+      char text[64];
+      if (std::isnan(v)) std::snprintf(text, sizeof text, "%*s", width, "-");
+      else std::snprintf(text, sizeof text, format, width, v);
+      return std::string(text);
+    };
     char buf[256];
-    std::snprintf(buf, sizeof buf, "%5lld  %17.5e  %13.3e  %15.5e  %17.4f  %9.2e  %s",
-                  static_cast<long long>(number(e, "cycle")), number(e, "sigma_yy_peak"), number(e, "loop_distance"),
-                  number(e, "loop_area"), number(e, "residual_porosity"), number(e, "inertial_number_peak"), name.c_str());
+    std::snprintf(buf, sizeof buf, "%5lld  %s  %s  %s  %s  %s  %s", static_cast<long long>(number(e, "cycle")),
+                  cell("sigma_yy_peak", 17, "%*.5e").c_str(), cell("loop_distance", 13, "%*.3e").c_str(),
+                  cell("loop_area", 15, "%*.5e").c_str(), cell("residual_porosity", 17, "%*.4f").c_str(),
+                  cell("inertial_number_peak", 9, "%*.2e").c_str(), name.c_str());
     view_.line(buf);
   }
 

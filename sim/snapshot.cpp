@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
 #include <xxhash.h>
 
+#include "checkpoints/schema.hpp"
 #include "gs/version.hpp"
 #include "sim/generate.hpp"
 #include "sim/measure.hpp"
@@ -141,6 +143,7 @@ ckpt::Checkpoint make_checkpoint(const System& s, const ProtocolState& p, const 
   c.groups = {{"state/grains", grains}, {"state/contacts", contacts}, {"state/walls", walls},
               {"state/protocol", proto}, {"samples", samples_group(rec.samples)}};
   for (const auto& [name, group] : rec.peak) c.groups[name] = group;
+  ckpt::label_units(c);  // every column and float64 attribute with its unit (checkpoints/schema.cpp)
   return c;
 }
 
@@ -212,7 +215,9 @@ Restored restore_from(const ckpt::Checkpoint& c, bool take, const Config& cfg, c
   p.interval = pg.integer("interval", pw);
   p.interval_start = pg.integer("interval_start", pw);
   p.interval_steps = pg.integer("interval_steps", pw);
+  // Format 1 wrote -1 for "no two loops yet", format 2 NaN.
   p.last_loop_distance = pg.real("last_loop_distance", pw);
+  if (p.last_loop_distance < 0) p.last_loop_distance = std::numeric_limits<double>::quiet_NaN();
   p.rng_state = pg.text("rng_state", pw);
   p.finish_reason = pg.text("finish_reason", pw);
   p.previous_loop = pg.doubles("previous_loop_sigma_yy", pw);

@@ -40,6 +40,10 @@ endif()
 if(TARGET test_packing_input)
   add_dependencies(test_packing_input granular-sim)
 endif()
+# The units tests run the simulator binary (a fresh run, its console and journal).
+if(TARGET test_units)
+  add_dependencies(test_units granular-sim)
+endif()
 # The analyzer's end-to-end test makes a run with the simulator, then analyses it.
 if(TARGET test_analyze_cli)
   add_dependencies(test_analyze_cli granular-analyze granular-sim)

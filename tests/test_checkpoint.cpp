@@ -77,6 +77,7 @@ Checkpoint realistic(std::size_t n = 1000, bool with_peak = true) {
   c.root["config"] = std::string("[packing]\ngrains = 1000\npolydispersity = 0.2\n");
 
   c.groups["state/grains"] = grains(rng, n);
+  c.groups["state/grains"].units = {{"x", "m"}, {"y", "m"}, {"vx", "m/s"}, {"mass", "kg/m"}, {"inertia", "kg m"}};
   c.groups["state/contacts"] = contacts(rng, n, 2 * n, {"spring"});
   Group& walls = c.groups["state/walls"];
   for (const char* name : {"width", "y_bottom", "y_top", "v_bottom", "v_top", "force_bottom_x",
@@ -188,6 +189,7 @@ void expect_same(const Checkpoint& a, const Checkpoint& b) {
   for (auto ga = a.groups.begin(), gb = b.groups.begin(); ga != a.groups.end(); ++ga, ++gb) {
     ASSERT_EQ(ga->first, gb->first);
     expect_same_attributes(ga->second.attributes, gb->second.attributes, ga->first);
+    EXPECT_EQ(ga->second.units, gb->second.units) << ga->first;
     ASSERT_EQ(ga->second.columns.size(), gb->second.columns.size()) << ga->first;
     for (auto ca = ga->second.columns.begin(), cb = gb->second.columns.begin();
          ca != ga->second.columns.end(); ++ca, ++cb) {
@@ -381,6 +383,110 @@ TEST_F(CheckpointTest, DigestOfAFixedCheckpointNeverChanges) {
   EXPECT_EQ(digest(c), "d80e39ec513969c9583fb71dcee2616b");
 }
 
+// A column's unit is content: the digest sees it, after its column. A checkpoint without
+// units (format 1) keeps the stream it always had (the pinned value above).
+TEST_F(CheckpointTest, DigestSeesEveryUnitAndNothingWhereThereIsNone) {
+  Checkpoint c = realistic(20);
+  const std::string d = digest(c);
+  const auto changed = [&](auto edit) {
+    Checkpoint m = c;
+    edit(m);
+    return digest(m) != d;
+  };
+  EXPECT_TRUE(changed([](Checkpoint& m) { m.groups["state/grains"].units["x"] = "mm"; }));
+  EXPECT_TRUE(changed([](Checkpoint& m) { m.groups["state/grains"].units.erase("x"); }));
+  EXPECT_TRUE(changed([](Checkpoint& m) { m.groups["state/grains"].units["radius"] = "m"; }));
+  // The same text as a unit or as an attribute: different items.
+  EXPECT_TRUE(changed([](Checkpoint& m) {
+    m.groups["state/grains"].units.erase("x");
+    m.groups["state/grains"].attributes["x"] = std::string("m");
+  }));
+  // A unit of a column that does not exist is not content (write_atomic refuses it).
+  EXPECT_FALSE(changed([](Checkpoint& m) { m.groups["state/grains"].units["nothing"] = "m"; }));
+}
+
+// Pins the stream of units: the value was computed independently from docs/CHECKPOINT.md's
+// item definition (python3-xxhash).
+TEST_F(CheckpointTest, DigestOfAFixedCheckpointWithUnitsNeverChanges) {
+  Checkpoint c;
+  c.root["cycle"] = std::int64_t{0};
+  c.root["time"] = 0.5;
+  c.root["time_units"] = std::string("s");
+  c.groups["state/grains"].columns["x"] = std::vector<double>{1.0, -2.5};
+  c.groups["state/grains"].columns["id"] = std::vector<std::int64_t>{0, 7};
+  c.groups["state/grains"].units = {{"x", "m"}, {"id", "1"}};
+  EXPECT_EQ(digest(c), "265de8c6ee8c3fbf8304061776e455e0");
+}
+
+TEST_F(CheckpointTest, UnitsAreStringAttributesOfTheirDatasets) {
+  Checkpoint c = realistic(10);
+  write_atomic(c, dir_ / "c.h5");
+  {
+    const hid_t f = H5Fopen((dir_ / "c.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    const hid_t x = H5Dopen2(f, "/state/grains/x", H5P_DEFAULT);
+    const hid_t a = H5Aopen(x, "units", H5P_DEFAULT);
+    const hid_t t = H5Aget_type(a);
+    EXPECT_GT(H5Tis_variable_str(t), 0);
+    EXPECT_EQ(H5Tget_cset(t), H5T_CSET_UTF8);
+    H5Tclose(t), H5Aclose(a), H5Dclose(x);
+    const hid_t radius = H5Dopen2(f, "/state/grains/radius", H5P_DEFAULT);
+    EXPECT_EQ(H5Aexists(radius, "units"), 0);  // none given, none written
+    H5Dclose(radius), H5Fclose(f);
+  }
+  const Checkpoint r = read(dir_ / "c.h5");
+  EXPECT_EQ(r.group("state/grains").unit("x"), "m");
+  EXPECT_EQ(r.group("state/grains").unit("radius"), "");
+}
+
+TEST_F(CheckpointTest, AttributeUnitsAreTheirCompanionAttributes) {
+  Group g;
+  g.attributes["width"] = 0.04;
+  g.attributes["width_units"] = std::string("m");
+  g.attributes["cycle"] = std::int64_t{3};
+  EXPECT_EQ(g.unit("width"), "m");
+  EXPECT_EQ(g.unit("cycle"), "");
+}
+
+TEST_F(CheckpointTest, UnitOfAMissingColumnIsRefusedOnWrite) {
+  Checkpoint c = realistic(10, false);
+  c.groups["state/grains"].units["nothing"] = "m";
+  const CheckpointError e = thrown_by([&] { write_atomic(c, dir_ / "c.h5"); });
+  EXPECT_EQ(e.object(), "dataset /state/grains/nothing");
+  EXPECT_FALSE(fs::exists(dir_ / "c.h5"));
+}
+
+TEST_F(CheckpointTest, UnitsAttributeThatIsNotAStringIsRefusedNamingIt) {
+  const fs::path path = dir_ / "c.h5";
+  write_atomic(realistic(10, false), path);
+  {
+    RawFile f(path);
+    const hid_t x = H5Dopen2(f.id, "/state/grains/x", H5P_DEFAULT);
+    replace_int64_attribute(x, "units", 1);
+    H5Dclose(x);
+  }
+  seal(path);
+  const CheckpointError e = thrown_by([&] { read(path); });
+  EXPECT_EQ(e.object(), "attribute /state/grains/x/units");
+  EXPECT_TRUE(contains(e.what(), "expected a string, found int64")) << e.what();
+}
+
+TEST_F(CheckpointTest, OtherAttributesOfADatasetAreIgnored) {
+  const fs::path path = dir_ / "c.h5";
+  const Checkpoint c = realistic(10, false);
+  write_atomic(c, path);
+  {
+    RawFile f(path);
+    const hid_t x = H5Dopen2(f.id, "/state/grains/x", H5P_DEFAULT);
+    const hid_t space = H5Screate(H5S_SCALAR);
+    const hid_t a = H5Acreate2(x, "long_name", H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT);
+    const std::int64_t one = 1;
+    H5Awrite(a, H5T_NATIVE_INT64, &one);
+    H5Aclose(a), H5Sclose(space), H5Dclose(x);
+  }
+  seal(path);
+  expect_same(read(path), as_written(c));
+}
+
 TEST_F(CheckpointTest, StoredDigestEqualsDigestOfTheContent) {
   const Checkpoint c = realistic(20);
   write_atomic(c, dir_ / "c.h5");
@@ -527,7 +633,9 @@ TEST_F(CheckpointTest, FutureFormatVersionIsRefused) {
   seal(path);  // an edit on purpose: re-sealed, so the deeper checks are reached
   const CheckpointError e = thrown_by([&] { read(path); });
   EXPECT_EQ(e.object(), "attribute /format_version");
-  EXPECT_TRUE(contains(e.what(), "unsupported format version 2 (this build reads 1..1)")) << e.what();
+  EXPECT_TRUE(contains(e.what(), "unsupported format version " + std::to_string(kFormatVersion + 1) +
+                                     " (this build reads 1.." + std::to_string(kFormatVersion) + ")"))
+      << e.what();
 }
 
 TEST_F(CheckpointTest, ChangedAttributeIsRefusedByTheDigest) {

@@ -215,6 +215,23 @@ TEST_F(XdmfTest, XdmfLeavesNoTemporaryFileAndEscapesNames) {
   EXPECT_NE(xmf.find("Name=\"a&lt;b&amp;c\""), std::string::npos);
 }
 
+// Each attribute's unit, where the checkpoint gives one, as an Information element before its
+// data (escaped like any XML text); columns without a unit get none.
+TEST_F(XdmfTest, EveryAttributeWithAUnitCarriesItAsInformation) {
+  Checkpoint c = chain(5, false);
+  c.groups["state/grains"].units = {{"vx", "m/s"}, {"mass", "kg/m"}, {"torque", "a<b"}};
+  const std::string grid = grid_text(write_pair(c), "state/grains");
+  EXPECT_NE(grid.find("<Attribute Name=\"vx\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+                      "        <Information Name=\"units\" Value=\"m/s\"/>\n        <DataItem"),
+            std::string::npos)
+      << grid;
+  EXPECT_NE(grid.find("<Information Name=\"units\" Value=\"kg/m\"/>"), std::string::npos);
+  EXPECT_NE(grid.find("<Information Name=\"units\" Value=\"a&lt;b\"/>"), std::string::npos);
+  std::size_t n = 0;
+  for (std::size_t at = grid.find("<Information"); at != std::string::npos; at = grid.find("<Information", at + 1)) ++n;
+  EXPECT_EQ(n, 3u);
+}
+
 TEST_F(XdmfTest, FailedWriteNamesTheFile) {
   const Checkpoint c = chain(5, false);
   const fs::path xmf = dir_ / "missing" / "cycle-0001.xmf";
