@@ -86,8 +86,9 @@ std::string draw_figures(const fs::path& dir, const std::string& name = "plot.py
   return script->string() + " failed (exit " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")";
 }
 
+// "-" for a value that does not exist (NaN), as everywhere on the console.
 std::string sci(double v, int digits = 3) {
-  if (std::isnan(v)) return "n/a";
+  if (std::isnan(v)) return "-";
   char b[48];
   std::snprintf(b, sizeof b, "%.*g", digits, v);
   return b;

@@ -25,6 +25,7 @@
 #include <rapidjson/stringbuffer.h>
 #endif
 
+#include "analyzer/csv.hpp"
 #include "checkpoints/checkpoint.hpp"
 
 namespace gs::analysis {
@@ -134,6 +135,8 @@ void write_summary_json(const Report& r, const fs::path& file) {
     w.Uint64(t.rows());
     w.Key("csv");
     json_string(w, name + ".csv");
+    w.Key("csv_columns");
+    json_string(w, sidecar_path(name + ".csv").string());
     w.Key("hdf5");
     json_string(w, "results.h5:/" + name);
     w.Key("columns");
@@ -156,23 +159,22 @@ void write_summary_json(const Report& r, const fs::path& file) {
 }
 
 void write_csv(const Table& t, const fs::path& file) {
-  std::string out;
-  for (std::size_t c = 0; c < t.names.size(); ++c) out += (c ? "," : "") + t.names[c] + "[" + t.units[c] + "]";
-  out += "\n";
+  std::string out = csv_line(t.names);
   char cell[40];
   for (std::size_t row = 0; row < t.rows(); ++row) {
     for (std::size_t c = 0; c < t.columns.size(); ++c) {
       const double v = t.columns[c][row];
-      if (std::isnan(v))
-        std::snprintf(cell, sizeof cell, "nan");
-      else
-        std::snprintf(cell, sizeof cell, "%.17g", v);
       if (c) out += ",";
+      if (std::isnan(v)) continue;  // a missing value is an empty field
+      std::snprintf(cell, sizeof cell, "%.17g", v);
       out += cell;
     }
     out += "\n";
   }
   write_file(file, out);
+  std::vector<SidecarRow> sidecar;
+  for (std::size_t c = 0; c < t.names.size(); ++c) sidecar.push_back({t.names[c], t.units[c], ""});
+  write_file(sidecar_path(file), sidecar_text(sidecar));
 }
 
 void write_results_h5(const Report& r, const fs::path& file) {
@@ -182,8 +184,10 @@ void write_results_h5(const Report& r, const fs::path& file) {
     ckpt::Group g;
     g.attributes["description"] = t.description;
     g.attributes["columns"] = join(t.names);
-    g.attributes["units"] = join(t.units);
-    for (std::size_t k = 0; k < t.names.size(); ++k) g.columns[t.names[k]] = t.columns[k];
+    for (std::size_t k = 0; k < t.names.size(); ++k) {
+      g.columns[t.names[k]] = t.columns[k];
+      g.units[t.names[k]] = t.units[k];
+    }
     c.groups[name] = std::move(g);
   }
   for (const auto& [section, scalars] : r.scalars) {
@@ -255,9 +259,13 @@ Report read_results_h5(const fs::path& file) {
     const auto d = g.attributes.find("description");
     if (d != g.attributes.end()) t.description = text(d->second);
     const std::vector<std::string> names = split(text(cols->second));
+    // Each column's own units attribute; files of format 1 had one comma-separated list on
+    // the group instead.
     const auto u = g.attributes.find("units");
     std::vector<std::string> units = u == g.attributes.end() ? std::vector<std::string>() : split(text(u->second));
     units.resize(names.size());
+    for (std::size_t k = 0; k < names.size(); ++k)
+      if (const auto own = g.units.find(names[k]); own != g.units.end()) units[k] = own->second;
     for (std::size_t k = 0; k < names.size(); ++k) {
       const auto col = g.columns.find(names[k]);
       if (col == g.columns.end()) throw ckpt::CheckpointError(file.string(), "/" + key + "/" + names[k], "missing column");

@@ -13,17 +13,20 @@ inline constexpr const char* kSummaryFormat = "granular-solids-analysis";
 inline constexpr int kSummaryVersion = 1;
 
 // summary.json: {"format", "format_version", "sections": {section: {name: {value, error, unit,
-// meaning}}}, "texts": {section: {name: text}}, "tables": {name: {description, rows, csv, hdf5,
-// columns: [{name, unit}]}}}. Non-finite values and errors < 0 (not applicable) are null.
+// meaning}}}, "texts": {section: {name: text}}, "tables": {name: {description, rows, csv,
+// csv_columns, hdf5, columns: [{name, unit}]}}}. Non-finite values and errors < 0 (not applicable)
+// are null.
 void write_summary_json(const Report& r, const std::filesystem::path& file);
 
-// One table as CSV: a header of name[unit] cells, then rows; numbers with 17 significant
-// digits (they read back to the same double), NaN as "nan".
+// One table as CSV (analyzer/csv.hpp): a header of plain column names, then rows; numbers with
+// 17 significant digits (they read back to the same double), NaN as an empty field; and its
+// sidecar FILE-columns.csv with each column's unit.
 void write_csv(const Table& t, const std::filesystem::path& file);
 
 // results.h5 through ckpt::write_atomic (so it is verified like a checkpoint and reads with
-// h5py): each table is a group /NAME of float64 columns with the attributes description,
-// columns and units (comma-separated, in column order); the scalars are attributes of
+// h5py): each table is a group /NAME of float64 columns, each with its `units` attribute, and
+// the group's attributes description and columns (comma-separated, the table's order); the
+// scalars are attributes of
 // /scalars/SECTION (values), /scalars/SECTION/error, /unit and /meaning; the texts are
 // attributes of /texts/SECTION.
 void write_results_h5(const Report& r, const std::filesystem::path& file);

@@ -92,13 +92,20 @@ def read_h5(path):
     return tables, scalars
 
 
+def _cell(v):
+    """A CSV cell as a number: an empty field is a missing value (NaN)."""
+    return float(v) if v.strip() else float("nan")
+
+
 def read_csv_dir(d):
-    """The CSV tables under d/ensemble (header cells name[unit], NaN as nan)."""
+    """The CSV tables under d/ensemble: plain column names, a missing value as an empty field;
+    the units are in the sidecars NAME-columns.csv, which are not tables (analyses written
+    before the sidecars had name[unit] header cells, read too)."""
     tables = {}
     root = os.path.join(d, "ensemble")
     for base, _, files in os.walk(root):
         for fn in files:
-            if not fn.endswith(".csv"):
+            if not fn.endswith(".csv") or fn.endswith("-columns.csv"):
                 continue
             path = os.path.join(base, fn)
             with open(path) as f:
@@ -106,7 +113,7 @@ def read_csv_dir(d):
             if not rows:
                 continue
             names = [h.split("[")[0] for h in rows[0]]
-            cols = [[float(r[k]) for r in rows[1:]] for k in range(len(names))]
+            cols = [[_cell(r[k]) for r in rows[1:]] for k in range(len(names))]
             name = os.path.relpath(path, d)[:-4].replace(os.sep, "/")
             tables[name] = {n: np.asarray(c, dtype=float) for n, c in zip(names, cols)}
     return tables

@@ -113,22 +113,6 @@ bool is_digest(const std::string& s) {
   return true;
 }
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string q = "\"";
-  for (const char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
-std::string csv_line(const std::vector<std::string>& fields) {
-  std::string line;
-  for (std::size_t k = 0; k < fields.size(); ++k) {
-    if (k) line += ',';
-    line += csv_field(fields[k]);
-  }
-  return line + "\n";
-}
-
 struct Record {
   std::vector<std::string> fields;
   std::size_t line = 0;  // where it starts
@@ -628,14 +612,11 @@ class JsonReader {
 // ---------------------------------------------------------------------------------------
 
 std::string sidecar_text(const TableLayout& layout) {
-  std::string text = csv_line({"column", "unit", "description"});
-  for (const ColumnInfo& c : table_columns(layout)) text += csv_line({c.name, c.unit, c.description});
-  return text;
+  std::vector<SidecarRow> rows;
+  for (const ColumnInfo& c : table_columns(layout)) rows.push_back({c.name, c.unit, c.description});
+  return sidecar_text(rows);
 }
 
-fs::path sidecar_path(const fs::path& table) {
-  return table.parent_path() / (table.stem().string() + "-columns" + table.extension().string());
-}
 fs::path lock_path(const fs::path& table) { return table.string() + ".lock"; }
 
 std::string config_digest(const std::string& config_toml) {

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "analyzer/csv.hpp"
 #include "analyzer/ensemble.hpp"
 #include "analyzer/report.hpp"
 #include "analyzer/results_schema.hpp"
@@ -32,8 +33,7 @@ class TableError : public std::runtime_error {
 // The sidecar's text: "column,unit,description" and one line per column.
 std::string sidecar_text(const TableLayout& layout);
 
-// results.csv -> results-columns.csv (same directory); FILE.lock; FILE.tmp.
-std::filesystem::path sidecar_path(const std::filesystem::path& table);
+// results.csv -> results-columns.csv is sidecar_path (analyzer/csv.hpp); FILE.lock; FILE.tmp.
 std::filesystem::path lock_path(const std::filesystem::path& table);
 
 // XXH3-128 of a resolved configuration's TOML text (gs::to_toml; RUN/run.toml), 32 hex digits.

@@ -5,7 +5,8 @@
 
 With --runs, reads every analysed run DIR/{full,pair}_d*_s*_f*/analysis and the ARKODE comparisons
 DIR/loaded_*.compare.json, and writes the table (one row per run; the comparisons beside it as
-TABLE-compare.csv). Without --runs, reads the committed table. Prints, as markdown:
+TABLE-compare.csv), each with its units in TABLE-columns.csv. Without --runs, reads the committed
+table. Prints, as markdown:
   - the ARKODE comparison of loaded packings: contact-force and sigma_yy deviations at each dt;
   - paired: each packing cycled at 0.1 against the same packing at 0.02, mean relative difference
     and its standard error over the packings;
@@ -25,12 +26,23 @@ QUANTITIES = ["K_peak", "K_at_stress", "Z", "porosity", "xi_av_over_Rav"]
 PRODUCTION, PAPER = 0.1, 0.02
 
 
+# The units of the tables' columns, written beside each as TABLE-columns.csv (column,unit,
+# description), as the analyzer does for its CSV tables.
+UNITS = {"route": "-", "delta": "1", "seed": "1", "step_fraction": "1", "K_peak": "Pa", "K_at_stress": "Pa",
+         "Z": "1", "porosity": "1", "xi_av_over_Rav": "1", "contacts": "1", "force_deviation": "1",
+         "sigma_yy_deviation": "1", "position_deviation": "1"}
+
+
+def cell(v):
+    """A CSV cell as a number: an empty field is a missing value (NaN)."""
+    return float(v) if v.strip() else math.nan
+
+
 def k_at(run, stress):
     """K on the last analysed cycle's loading branch at sigma_yy = stress (linear interpolation)."""
     with open(os.path.join(run, "analysis", "modulus", "curves.csv")) as f:
         rows = list(csv.reader(f))
-    head = [h.split("[")[0] for h in rows[0]]
-    data = [dict(zip(head, map(float, r))) for r in rows[1:]]
+    data = [dict(zip(rows[0], map(cell, r))) for r in rows[1:]]
     last = max(r["cycle"] for r in data)
     branch = [r for r in data if r["cycle"] == last and r["branch"] == 1]
     for a, b in zip(branch, branch[1:]):
@@ -67,16 +79,23 @@ def read_compares(runs_dir):
 
 
 def write(path, rows):
+    """The table (plain column names, a missing value as an empty field) and its sidecar."""
+    names = list(rows[0])
     with open(path, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+        w = csv.writer(f, lineterminator="\n")
+        w.writerow(names)
+        for r in rows:
+            w.writerow(["" if isinstance(r[k], float) and math.isnan(r[k]) else r[k] for k in names])
+    with open(path[:-4] + "-columns.csv", "w", newline="") as f:
+        w = csv.writer(f, lineterminator="\n")
+        w.writerow(["column", "unit", "description"])
+        w.writerows([n, UNITS[n], ""] for n in names)
 
 
 def read(path):
     with open(path) as f:
         rows = list(csv.DictReader(f))
-    return [{k: (v if k == "route" else float(v)) for k, v in r.items()} for r in rows]
+    return [{k: (v if k == "route" else cell(v)) for k, v in r.items()} for r in rows]
 
 
 def mean_sem(v):

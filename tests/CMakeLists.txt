@@ -47,6 +47,8 @@ endif()
 # The analyzer's end-to-end test makes a run with the simulator, then analyses it.
 if(TARGET test_analyze_cli)
   add_dependencies(test_analyze_cli granular-analyze granular-sim)
+  # The interpreter of the figures reads the CSV tables with pandas, where it has pandas.
+  target_compile_definitions(test_analyze_cli PRIVATE GS_PYTHON="${GS_PYTHON}")
 endif()
 
 # The sweep's end-to-end tests run the sweep binary (and mpirun, when the build has MPI).
@@ -79,7 +81,7 @@ set_tests_properties(KillAnywhere.ResumedAfterKillsEndsBitIdentical PROPERTIES T
 # Python tests on synthetic results.h5 files (tests/plot_fixtures.py), run by the interpreter the
 # analyzer runs its scripts with (GS_PYTHON, analyzer/CMakeLists.txt). `ctest -R plot` runs them
 # alone; GS_PLOT_SCRIPTS_DIR=DIR (environment) checks the scripts in DIR instead.
-foreach(case two_delta_one_mu three_by_two one_delta_three_mu missing_tables)
+foreach(case two_delta_one_mu three_by_two one_delta_three_mu missing_tables csv_tables)
   add_test(NAME plot_sweep.${case} COMMAND ${GS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_sweep.py ${case})
   set_tests_properties(plot_sweep.${case} PROPERTIES TIMEOUT 300 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
 endforeach()

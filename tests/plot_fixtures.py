@@ -2,10 +2,11 @@
 from the figures drawn.
 
 The files are written in the layout of analyzer/output.cpp (write_report): every table as a group
-/TABLE of float64 columns with the attributes `description`, `columns` and `units`
-(comma-separated, variable-length UTF-8 strings), the scalars as attributes of /scalars/SECTION
-(values) and /scalars/SECTION/{error,unit,meaning}, the texts as attributes of /texts/SECTION; one
-CSV per table (a slash in the name is a subdirectory, header cells name[unit], NaN as nan); and
+/TABLE of float64 columns, each with its `units` attribute, and the group's attributes
+`description` and `columns` (comma-separated, variable-length UTF-8 strings), the scalars as
+attributes of /scalars/SECTION (values) and /scalars/SECTION/{error,unit,meaning}, the texts as
+attributes of /texts/SECTION; one CSV per table (a slash in the name is a subdirectory, plain
+column names, NaN as an empty field) with its units in the sidecar TABLE-columns.csv; and
 summary.json. The sweep tables follow analyzer/ensemble.cpp (aggregate): ensemble/runs,
 ensemble/points, ensemble/trend_delta/Q, ensemble/trend_mu/Q, ensemble/fn_by_length,
 ensemble/orientation, ensemble/convergence. The numbers are made up, with the shapes of real runs.
@@ -69,21 +70,22 @@ def write_analysis(d, tables, scalars=None, texts=None):
         path = os.path.join(d, name + ".csv")
         os.makedirs(os.path.dirname(path), exist_ok=True)
         with open(path, "w") as f:
-            f.write(",".join(f"{n}[{u}]" for n, u in zip(t.names, t.units)) + "\n")
+            f.write(",".join(t.names) + "\n")
             for row in range(len(t.columns[0]) if t.columns else 0):
-                f.write(",".join("nan" if np.isnan(c[row]) else f"{c[row]:.17g}" for c in t.columns) + "\n")
+                f.write(",".join("" if np.isnan(c[row]) else f"{c[row]:.17g}" for c in t.columns) + "\n")
+        with open(path[:-4] + "-columns.csv", "w") as f:
+            f.write("column,unit,description\n" + "".join(f"{n},{u},\n" for n, u in zip(t.names, t.units)))
     with h5py.File(os.path.join(d, "results.h5"), "w") as f:
         f.attrs["content"] = "granular-analyze results: tables as groups of columns, scalars as attributes"
         f.attrs["format"] = "granular-solids-checkpoint"
-        f.attrs["format_version"] = np.int64(1)
+        f.attrs["format_version"] = np.int64(2)
         f.attrs["state_digest"] = "0" * 32   # not verified by the scripts
         for name, t in tables.items():
             g = f.require_group(name)
             g.attrs["description"] = t.description
             g.attrs["columns"] = ",".join(t.names)
-            g.attrs["units"] = ",".join(t.units)
-            for n, c in zip(t.names, t.columns):
-                g.create_dataset(n, data=c, dtype="<f8")
+            for n, u, c in zip(t.names, t.units, t.columns):
+                g.create_dataset(n, data=c, dtype="<f8").attrs["units"] = u
         for section, values in scalars.items():
             base = "scalars/" + section
             groups = {part: f.require_group(base + part) for part in ("", "/error", "/unit", "/meaning")}
@@ -105,7 +107,7 @@ def write_analysis(d, tables, scalars=None, texts=None):
                                 for n, (v, e, u, m) in vals.items()} for s, vals in scalars.items()},
                "texts": texts,
                "tables": {n: {"description": t.description, "rows": len(t.columns[0]) if t.columns else 0,
-                              "csv": n + ".csv", "hdf5": "results.h5:/" + n,
+                              "csv": n + ".csv", "csv_columns": n + "-columns.csv", "hdf5": "results.h5:/" + n,
                               "columns": [{"name": a, "unit": b} for a, b in zip(t.names, t.units)]}
                           for n, t in tables.items()}}
     with open(os.path.join(d, "summary.json"), "w") as f:
@@ -119,9 +121,9 @@ def remove_tables(d, names):
             if n in f:
                 del f[n]
     for n in names:
-        p = os.path.join(d, n + ".csv")
-        if os.path.exists(p):
-            os.remove(p)
+        for p in (os.path.join(d, n + ".csv"), os.path.join(d, n + "-columns.csv")):
+            if os.path.exists(p):
+                os.remove(p)
 
 
 # ----------------------------------------------------------------------------------------------

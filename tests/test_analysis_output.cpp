@@ -56,14 +56,15 @@ class Output : public ::testing::Test {
   fs::path dir_;
 };
 
-// Header name[unit]; 17 significant digits read back to the same double; NaN as "nan".
-TEST_F(Output, CsvHasUnitsInTheHeaderAndRoundTripsEveryDouble) {
+// Plain names in the header, the units in the sidecar; 17 significant digits read back to the
+// same double; NaN (a missing value) as an empty field. pandas.read_csv needs nothing more.
+TEST_F(Output, CsvHasPlainNamesItsUnitsInTheSidecarAndRoundTripsEveryDouble) {
   const Report r = sample_report();
   write_report(r, dir_);
   std::ifstream in(dir_ / "group" / "sub.csv");
   std::string header, line;
   std::getline(in, header);
-  EXPECT_EQ(header, "x[m],y[Pa]");
+  EXPECT_EQ(header, "x,y");
   const Table& t = r.tables.at("group/sub");
   for (std::size_t row = 0; row < 3; ++row) {
     ASSERT_TRUE(std::getline(in, line));
@@ -71,11 +72,23 @@ TEST_F(Output, CsvHasUnitsInTheHeaderAndRoundTripsEveryDouble) {
     const std::string a = line.substr(0, comma), b = line.substr(comma + 1);
     EXPECT_EQ(std::stod(a), t.columns[0][row]);
     if (row == 1)
-      EXPECT_EQ(b, "nan");
+      EXPECT_EQ(b, "");
     else
       EXPECT_EQ(std::stod(b), t.columns[1][row]);
   }
   EXPECT_FALSE(std::getline(in, line));
+  EXPECT_EQ(text_of(dir_ / "group" / "sub-columns.csv"), "column,unit,description\nx,m,\ny,Pa,\n");
+}
+
+// A unit with a comma or a quote is quoted in the sidecar as RFC 4180 says.
+TEST_F(Output, SidecarQuotesWhatCsvMustQuote) {
+  Report r;
+  Table t;
+  t.add("a", "Pa^(1-alpha)", {1.0});
+  t.add("b", "x,\"y\"", {2.0});
+  r.tables["t"] = t;
+  write_report(r, dir_);
+  EXPECT_EQ(text_of(dir_ / "t-columns.csv"), "column,unit,description\na,Pa^(1-alpha),\nb,\"x,\"\"y\"\"\",\n");
 }
 
 TEST_F(Output, SummaryJsonHoldsEverySectionWithValueErrorUnitAndMeaning) {
@@ -95,6 +108,7 @@ TEST_F(Output, SummaryJsonHoldsEverySectionWithValueErrorUnitAndMeaning) {
   const auto& t = d["tables"]["group/sub"];
   EXPECT_EQ(t["rows"].GetUint64(), 3u);
   EXPECT_STREQ(t["csv"].GetString(), "group/sub.csv");
+  EXPECT_STREQ(t["csv_columns"].GetString(), "group/sub-columns.csv");
   EXPECT_STREQ(t["columns"][1]["unit"].GetString(), "Pa");
 }
 
@@ -108,11 +122,28 @@ TEST_F(Output, ResultsH5HoldsTablesAsColumnsAndScalarsAsAttributes) {
   EXPECT_TRUE(std::isnan(g.doubles("y", "/group/sub")[1]));
   EXPECT_EQ(g.text("description", "/group/sub"), "a table");
   EXPECT_EQ(g.text("columns", "/group/sub"), "x,y");
-  EXPECT_EQ(g.text("units", "/group/sub"), "m,Pa");
+  // Each dataset carries its unit; the group no longer lists them.
+  EXPECT_EQ(g.units, (std::map<std::string, std::string>{{"x", "m"}, {"y", "Pa"}}));
+  EXPECT_EQ(g.attributes.count("units"), 0u);
+  // Read back into a report, units and all.
+  const Report back = read_results_h5(dir_ / "results.h5");
+  EXPECT_EQ(back.tables.at("group/sub").units, (std::vector<std::string>{"m", "Pa"}));
   EXPECT_EQ(c.group("scalars/modulus").real("alpha", "/scalars/modulus"), 0.4123456789012345);
   EXPECT_EQ(c.group("scalars/modulus/error").real("alpha", "/scalars/modulus/error"), 0.0123);
   EXPECT_EQ(c.group("scalars/modulus/unit").text("K_peak", "/scalars/modulus/unit"), "Pa");
   EXPECT_EQ(c.group("texts/run").text("run_id", "/texts/run"), "abc");
+}
+
+// Analyses written before the units moved onto the datasets listed them on the group.
+TEST_F(Output, AnOlderResultsH5ReadsItsUnitsFromTheGroupList) {
+  ckpt::Checkpoint c;
+  ckpt::Group& g = c.groups["group/sub"];
+  g.columns["x"] = std::vector<double>{1.0};
+  g.columns["y"] = std::vector<double>{2.0};
+  g.attributes["columns"] = std::string("x,y");
+  g.attributes["units"] = std::string("m,Pa");
+  ckpt::write_atomic(c, dir_ / "results.h5");
+  EXPECT_EQ(read_results_h5(dir_ / "results.h5").tables.at("group/sub").units, (std::vector<std::string>{"m", "Pa"}));
 }
 
 TEST_F(Output, TableWithUnequalColumnsIsRefusedBeforeWritingAnything) {

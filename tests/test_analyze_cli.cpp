@@ -128,17 +128,45 @@ TEST_F(AnalyzeCli, AnalysesASimulatorRunEndToEnd) {
   // The recomputed porosity is the simulator's sample at the peak (same definition).
   EXPECT_NEAR(s["packing"]["porosity"]["value"].GetDouble(), s["packing"]["porosity_sample"]["value"].GetDouble(), 1e-9);
 
-  // Every table has its CSV with a name[unit] header, and results.h5 verifies and holds them.
+  // Every table has its CSV (plain column names, a missing value as an empty field) with the
+  // units in its sidecar, and results.h5 verifies and holds them, each column with its units
+  // attribute: the units summary.json gives.
   const ckpt::Checkpoint h5 = ckpt::read(out / "results.h5");
   for (const auto& t : d["tables"].GetObject()) {
     const std::string name = t.name.GetString();
     const fs::path csv = out / t.value["csv"].GetString();
+    const fs::path sidecar = out / t.value["csv_columns"].GetString();
     ASSERT_TRUE(fs::exists(csv)) << csv;
-    std::ifstream in(csv);
-    std::string header;
-    std::getline(in, header);
-    EXPECT_TRUE(contains(header, "[")) << header;
-    EXPECT_NO_THROW(h5.group(name)) << name;
+    ASSERT_TRUE(fs::exists(sidecar)) << sidecar;
+    EXPECT_EQ(sidecar, out / (name + "-columns.csv"));
+    std::string names, units = "column,unit,description\n";
+    for (const auto& c : t.value["columns"].GetArray()) {
+      names += (names.empty() ? "" : ",") + std::string(c["name"].GetString());
+      units += std::string(c["name"].GetString()) + "," + c["unit"].GetString() + ",\n";
+      EXPECT_EQ(h5.group(name).unit(c["name"].GetString()), c["unit"].GetString()) << name << " " << c["name"].GetString();
+      EXPECT_FALSE(h5.group(name).unit(c["name"].GetString()).empty()) << name << " " << c["name"].GetString();
+    }
+    const std::string text = text_of(csv);
+    EXPECT_EQ(text.substr(0, text.find('\n')), names) << csv;
+    EXPECT_FALSE(contains(text, "nan")) << csv;
+    EXPECT_EQ(text_of(sidecar), units) << sidecar;
+  }
+  // Every dataset of results.h5 has its unit.
+  for (const auto& [path, g] : h5.groups)
+    for (const auto& [column, values] : g.columns) EXPECT_FALSE(g.unit(column).empty()) << path << "/" << column;
+  // The first cycle's loop distance does not exist: an empty field in the CSV, NaN in HDF5.
+  EXPECT_TRUE(std::isnan(h5.group("hysteresis/cycles").doubles("loop_distance", "").front()));
+  {
+    std::istringstream cycles(text_of(out / "hysteresis" / "cycles.csv"));
+    std::string header, first;
+    std::getline(cycles, header);
+    std::getline(cycles, first);
+    std::vector<std::string> h, f;
+    for (std::istringstream hs(header); std::getline(hs, header, ',');) h.push_back(header);
+    for (std::istringstream fs_(first + ","); std::getline(fs_, first, ',');) f.push_back(first);
+    ASSERT_EQ(h.size(), f.size()) << first;
+    for (std::size_t k = 0; k < h.size(); ++k)
+      if (h[k] == "loop_distance") EXPECT_EQ(f[k], "") << "loop_distance of cycle 1";
   }
   EXPECT_EQ(h5.group("hysteresis/cycles").doubles("cycle", "").size(), 3u);
 
@@ -150,6 +178,33 @@ TEST_F(AnalyzeCli, AnalysesASimulatorRunEndToEnd) {
     std::cerr << "note: " << r.err;
   }
   EXPECT_TRUE(nothing_written(scratch_, "analysis.tmp-"));
+}
+
+// pandas.read_csv(TABLE.csv) with no options gives numeric columns, NaN where a value is
+// missing, and the sidecar names the same columns: the form docs/ANALYSIS.md promises.
+TEST_F(AnalyzeCli, PandasReadsEveryCsvTableAsNumbersWithoutOptions) {
+  const fs::path out = scratch_ / "analysis";
+  ASSERT_EQ(run(kAnalyze + " " + q(root_ / "run") + " --no-figures --out " + q(out), scratch_).code, 0);
+  const std::string python = GS_PYTHON;
+  if (run(python + " -c 'import pandas'", scratch_).code != 0)
+    GTEST_SKIP() << python << " has no pandas (Debian: python3-pandas)";
+  std::ofstream(scratch_ / "check.py") << R"(import glob, os, sys
+import pandas as pd
+bad, missing = [], 0
+for f in sorted(glob.glob(os.path.join(sys.argv[1], "**", "*.csv"), recursive=True)):
+    if f.endswith("-columns.csv"):
+        continue
+    t = pd.read_csv(f)
+    side = pd.read_csv(f[:-4] + "-columns.csv")
+    if list(side["column"]) != list(t.columns):
+        bad.append(f + ": the sidecar names other columns")
+    bad += [f"{f}: column {c} is {t[c].dtype}" for c in t.columns if t[c].dtype.kind not in "fi"]
+    missing += int(t.isna().sum().sum())
+print("\n".join(bad) if bad else f"ok, {missing} missing values")
+sys.exit(1 if bad or missing == 0 else 0)
+)";
+  const Result r = run(python + " " + q(scratch_ / "check.py") + " " + q(out), scratch_);
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
 }
 
 // The simulator journals each cycle's loop area and loop distance; the analyzer, reading only
@@ -170,8 +225,8 @@ TEST_F(AnalyzeCli, LoopAreasAndDistancesMatchTheSimulatorsJournal) {
     EXPECT_NEAR(area[n], a, 1e-9 * std::fabs(a));
     if (dist >= 0)
       EXPECT_NEAR(distance[n], dist, 1e-9 * dist);
-    else
-      EXPECT_TRUE(std::isnan(distance[n]));  // the first loop has no predecessor
+    else  // the first loop has no predecessor: null (NaN), -1 in journals before format 2
+      EXPECT_TRUE(std::isnan(distance[n]));
     ++n;
   }
   EXPECT_EQ(n, 3u);

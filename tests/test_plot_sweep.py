@@ -207,8 +207,34 @@ def case_missing_tables():
     return problems
 
 
+def case_csv_tables():
+    """Without h5py the script reads ensemble/*.csv (plain names, missing values as empty fields,
+    the sidecars left aside): the same tables as results.h5."""
+    import numpy as np
+    problems = []
+    module = fx.load_script("plot_sweep.py")
+    with tempfile.TemporaryDirectory() as tmp:
+        tables, scalars, texts = fx.sweep_tables([0.3, 0.5], [0.1, 0.5], 2)
+        d = os.path.join(tmp, "analysis")
+        fx.write_analysis(d, tables, scalars, texts)
+        from_h5, _ = module.read_h5(os.path.join(d, "results.h5"))
+        from_csv = module.read_csv_dir(d)
+        ensemble = {n: t for n, t in from_h5.items() if n.startswith("ensemble/")}
+        if sorted(from_csv) != sorted(ensemble):
+            problems.append(f"CSV tables {sorted(from_csv)} differ from results.h5's {sorted(ensemble)}")
+        for name in set(from_csv) & set(ensemble):
+            for col, v in ensemble[name].items():
+                c = from_csv[name].get(col)
+                if c is None or c.shape != v.shape or not np.array_equal(c, v, equal_nan=True):
+                    problems.append(f"{name}: column {col} differs between the CSV and results.h5")
+        if not any(np.isnan(v).any() for t in from_csv.values() for v in t.values()):
+            problems.append("the fixture has no missing value to read (an empty field)")
+    return problems
+
+
 CASES = {"two_delta_one_mu": case_two_delta_one_mu, "three_by_two": case_three_by_two,
-         "one_delta_three_mu": case_one_delta_three_mu, "missing_tables": case_missing_tables}
+         "one_delta_three_mu": case_one_delta_three_mu, "missing_tables": case_missing_tables,
+         "csv_tables": case_csv_tables}
 
 
 def main(argv):
