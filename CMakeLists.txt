@@ -54,6 +54,37 @@ if(GS_WITH_SUNDIALS)
   endif()
 endif()
 
+# The Python package granular_solids (python/, docs/PYTHON.md): pybind11 bindings of the
+# libraries below, which are then compiled as position-independent code to be linked into the
+# extension module. Debian's interpreter is preferred over a python3 earlier on PATH.
+option(GS_WITH_PYTHON "Build the Python package granular_solids (default ON when Python and pybind11 are found)" ON)
+if(GS_WITH_PYTHON AND GS_SANITIZE)
+  message(STATUS "Python package granular_solids not built under GS_SANITIZE: an instrumented extension "
+                 "module needs an instrumented interpreter")
+  set(GS_WITH_PYTHON OFF)
+endif()
+if(GS_WITH_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3.8 QUIET COMPONENTS Interpreter Development.Module)
+  if(Python_FOUND)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  if(NOT Python_FOUND OR NOT pybind11_FOUND)
+    message(STATUS "Python package granular_solids not built: it needs Python 3 with its headers and pybind11 "
+                   "(Debian: apt-get install python3-dev pybind11-dev, or scripts/setup)")
+    set(GS_WITH_PYTHON OFF)
+  else()
+    message(STATUS "Python package granular_solids: built for ${Python_EXECUTABLE} (pybind11 ${pybind11_VERSION})")
+    # -fPIC alone lets a library's global functions be interposed at run time, which stops the
+    # compiler inlining them within their own file; nothing interposes here, so the code stays
+    # what the executables' -fPIE gives (scripts/ab: docs/PYTHON.md).
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    add_compile_options(-fno-semantic-interposition)
+  endif()
+endif()
+
 configure_file(sim/version.hpp.in ${CMAKE_BINARY_DIR}/generated/gs/version.hpp @ONLY)
 
 add_subdirectory(checkpoints)
@@ -64,6 +95,10 @@ if(GS_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+# After enable_testing(): the package's tests are ctest entries too.
+if(GS_WITH_PYTHON)
+  add_subdirectory(python)
 endif()
 if(GS_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -1089,4 +1089,30 @@ std::string parameter_table_text() {
   return out;
 }
 
+std::string value_toml(const Config& c, const std::string& key, const std::string& where) {
+  const Parameter* p = find_parameter(key);
+  if (!p) throw ConfigError(where + ": unknown key '" + key + "'" + did_you_mean(closest_key(key), "'"));
+  return value_text(*p, c);
+}
+
+void set_value_toml(Config& c, const std::string& key, const std::string& value_toml, const std::string& where) {
+  toml::table doc;
+  try {
+    doc = toml::parse("value = " + value_toml, where);
+  } catch (const toml::parse_error& err) {
+    throw ConfigError(where + ": key '" + key + "' = " + value_toml + ": not a TOML value (" +
+                      std::string(err.description()) + ")");
+  }
+  const toml::node* node = doc.get("value");
+  if (!node || doc.size() != 1)
+    throw ConfigError(where + ": key '" + key + "' = " + value_toml + ": not a single TOML value");
+  const Entry e{key, node, key.find('.') == std::string::npos};
+  // As parse_config reads it: a known key by its row, anything else named with the nearest key.
+  Config edited = c;
+  assign(e, edited, where);
+  c = std::move(edited);
+}
+
+void check_config(const Config& c, const std::string& where) { check_across_keys(c, where); }
+
 }  // namespace gs

@@ -147,6 +147,16 @@ std::string to_json(const Config& c);
 std::string parameter_table_markdown();
 std::string parameter_table_text();
 
+// One key at a time, for clients that edit a configuration (the Python package): the value of
+// `key` ("packing.grains") as TOML text (`200`, `0.3`, `"linear"`), and setting it from such
+// text, read by the key's row of the table with parse_config's messages, `where` in place of the
+// file name ("WHERE: key 'packing.grains' = 0 is out of range: ...", an unknown key with the
+// nearest known one). Setting checks the key alone; check_config makes the checks across keys.
+std::string value_toml(const Config& c, const std::string& key, const std::string& where);
+void set_value_toml(Config& c, const std::string& key, const std::string& value_toml, const std::string& where);
+// parse_config's checks across keys (grains fit the box, periodic width, time step, ...).
+void check_config(const Config& c, const std::string& where);
+
 // "verlet", "arkode", "cvode".
 const char* integrator_name(IntegratorMethod m);
 // Whether this build has the SUNDIALS integrators (CMake option GS_WITH_SUNDIALS).

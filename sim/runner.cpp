@@ -132,7 +132,9 @@ class Driver {
     cpu_start_ = process_cpu_seconds();
     const auto progress = [&](const Progress& p) {
       view_.update(p, start_step);
+      if (opt_.on_progress) opt_.on_progress({phase_name(p.phase), p.cycle, p.step, p.eps_yy, p.sigma_yy, p.fraction});
       poll();
+      if (opt_.stop_requested && opt_.stop_requested->load()) throw StopRequested{s.step};
     };
     try {
       while (!proto.finished()) {
@@ -159,7 +161,7 @@ class Driver {
         const std::string name = ckpt::checkpoint_file_name(cycle);
         const auto persist0 = std::chrono::steady_clock::now();
         proto.state().rng_state = rng_state_;
-        start_checkpoint(make_checkpoint(s, proto.state(), proto.record(), info_), std::move(r), name, s.step);
+        start_checkpoint(make_checkpoint(s, proto.state(), proto.record(), info_), std::move(r), name, cycle, s.step);
         persist_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - persist0).count();
         if (finished) {
           if (const int rc = settle(); rc != 0) return rc;
@@ -186,6 +188,18 @@ class Driver {
       }
     } catch (const PendingWriteFailed&) {
       return settle();  // the storage failure: run_failed, exit code 1
+    } catch (const StopRequested& r) {
+      // A clean stop at a sample: the checkpoint on its way is finished and journaled first,
+      // then the stop names the checkpoint that resume continues from.
+      if (const int rc = settle(); rc != 0) return rc;
+      ckpt::Event stop_event = make_event("run_stopped");
+      stop_event.with("reason", std::string("interrupted")).with("cycle", last_cycle_).with("step", r.step)
+          .with("checkpoint", last_checkpoint_);
+      with_timing(stop_event, proto, loop_start);
+      journal_.append(stop_event);
+      view_.line("interrupted at step " + std::to_string(r.step) + "; continue from " + last_checkpoint_ +
+                 " with: granular-sim resume " + dir_.string());
+      return kRunInterrupted;
     } catch (const NumericalFailure& f) {
       if (const int rc = settle(); rc != 0) {  // the last good checkpoint is journaled first
         std::cerr << "granular-sim: the run had also failed at step " << f.step << ": " << f.what() << "\n";
@@ -202,6 +216,11 @@ class Driver {
   }
 
   void set_rng_state(std::string s) { rng_state_ = std::move(s); }
+  // The checkpoint a resume of this run would start from (none: "none", -1).
+  void set_last_checkpoint(std::int64_t cycle, std::string name) {
+    last_cycle_ = cycle;
+    last_checkpoint_ = std::move(name);
+  }
 
  private:
   // A checkpoint on its way to disk. The boundary's state is copied into a Checkpoint (the
@@ -221,16 +240,19 @@ class Driver {
     BoundaryReport report;
     std::string name;
     fs::path file;
+    std::int64_t cycle = 0;
     std::int64_t step = 0;
     std::future<Outcome> future;
     std::optional<Outcome> outcome;  // once collected
   };
 
-  void start_checkpoint(ckpt::Checkpoint c, BoundaryReport r, const std::string& name, std::int64_t step) {
+  void start_checkpoint(ckpt::Checkpoint c, BoundaryReport r, const std::string& name, std::int64_t cycle,
+                        std::int64_t step) {
     pending_.emplace();
     pending_->report = std::move(r);
     pending_->name = name;
     pending_->file = dir_ / ckpt::kCheckpointsDir / name;
+    pending_->cycle = cycle;
     pending_->step = step;
     // Shared, so that this thread still holds the state if no writer thread can be started.
     auto state = std::make_shared<ckpt::Checkpoint>(std::move(c));
@@ -252,6 +274,10 @@ class Driver {
   // A pending write that failed, seen by poll() in the middle of the protocol's advance: the
   // run stops there rather than computing to its next boundary for nothing.
   struct PendingWriteFailed {};
+  // RunOptions::stop_requested, seen at the sample of time step `step`.
+  struct StopRequested {
+    std::int64_t step;
+  };
 
   // Called with every sample's progress: journals the pending checkpoint as soon as its writer
   // is done, so that its line appears when the file is safe, not at the next boundary. A failed
@@ -282,6 +308,7 @@ class Driver {
     main_event.with("checkpoint", std::string(ckpt::kCheckpointsDir) + "/" + p.name).with("digest", o.receipt.digest)
         .with("write_seconds", o.receipt.write_seconds).with("bytes", o.receipt.bytes);
     for (auto& e : p.report.events) journal_.append(e);
+    set_last_checkpoint(p.cycle, std::string(ckpt::kCheckpointsDir) + "/" + p.name);
     persist_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     report(p.report.kind, main_event, p.name);
     return 0;
@@ -363,6 +390,8 @@ class Driver {
   double cpu_start_ = 0;           // process CPU seconds when this process's loop began
   std::optional<Pending> pending_;  // the checkpoint being written, if any
   std::string rng_state_;
+  std::int64_t last_cycle_ = -1;             // the last checkpoint journaled, for a stop
+  std::string last_checkpoint_ = "none";
 };
 
 // A crash between writing a checkpoint and journaling it leaves a checkpoint the journal does
@@ -556,6 +585,7 @@ int resume_run(const fs::path& run_dir, const RunOptions& opt) {
     }
     driver.view().line("resumed " + run_dir.string() + " from " + from.filename().string());
     driver.set_rng_state(r.protocol.rng_state);
+    driver.set_last_checkpoint(r.protocol.cycle, name);
     Protocol proto(cfg, r.protocol);
     return driver.loop(r.system, proto);
   }
