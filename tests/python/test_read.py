@@ -1,0 +1,77 @@
+"""open_run reads a run directory through the checkpoint contract: the resolved configuration,
+the journal's events, the cycles, and every checkpoint's tables as numpy arrays with their
+units (docs/CHECKPOINT.md), the same numbers h5py reads."""
+import json
+
+import h5py
+import numpy as np
+import pytest
+
+import granular_solids as gs
+from conftest import SOURCE
+
+GOLDEN_RUN = SOURCE / "tests" / "data" / "format-1" / "run"  # committed: 200 grains, cycles 0..2
+
+
+@pytest.fixture(scope="module")
+def run():
+    return gs.open_run(GOLDEN_RUN)
+
+
+def test_the_run_holds_its_configuration_events_and_cycles(run):
+    assert run.config == gs.Config.load(GOLDEN_RUN / "run.toml")
+    assert run.config["packing.grains"] == 200 and run.config["packing.seed"] == 7
+    lines = [json.loads(line) for line in open(GOLDEN_RUN / "journal.jsonl")]
+    assert [e["event"] for e in run.events] == [e["event"] for e in lines]
+    for ours, theirs in zip(run.events, lines):  # the same fields and values; JSON's null is NaN
+        assert list(ours) == list(theirs)
+        for key, value in theirs.items():
+            assert np.isnan(ours[key]) if value is None else ours[key] == value, (theirs["event"], key)
+    assert run.cycles == [0, 1, 2] and not run.finished
+
+
+def test_every_column_is_the_files_and_carries_its_unit(run):
+    for cycle in run.cycles:
+        c = run.checkpoint(cycle)
+        assert c.cycle == cycle
+        with h5py.File(c.file, "r") as f:
+            assert c.digest == f.attrs["state_digest"] and c.step == f.attrs["step"]
+            for table in [c.grains, c.contacts, c.samples] + ([c.peak.grains, c.peak.contacts, c.peak.wall_contacts]
+                                                               if c.peak else []):
+                assert sorted(table) == sorted(k for k in f[table.name] if isinstance(f[table.name][k], h5py.Dataset))
+                for name, column in table.items():
+                    stored = f[table.name][name][()]
+                    assert column.dtype == stored.dtype and np.array_equal(column, stored), (table.name, name)
+                    assert table.units[name] is not None, (table.name, name)  # every documented column
+            for name, value in c.walls.items():
+                assert value == f["state/walls"].attrs[name] and c.walls.units[name] in ("m", "m/s", "N/m")
+
+
+def test_units_are_those_of_docs_checkpoint(run):
+    c = run.checkpoint(2)
+    assert c.grains.units["x"] == "m" and c.grains.units["vx"] == "m/s" and c.grains.units["mass"] == "kg/m"
+    assert c.grains.units["inertia"] == "kg m" and c.grains.units["torque"] == "N" and c.grains.units["id"] == "-"
+    assert c.contacts.units["normal_force"] == "N/m" and c.samples.units["sigma_yy"] == "Pa"
+    assert c.samples.units["kinetic_energy"] == "J/m" and c.peak.contacts.units["branch_x"] == "m"
+    assert c.peak.attributes.units["sigma_yy"] == "Pa" and c.attributes.units["time"] == "s"
+    assert gs.units.unit_of("state/grains", "x", stored="km") == "km"  # a file's own unit wins
+
+
+def test_a_checkpoints_config_peak_and_frames(run):
+    c = run.checkpoint()  # the last
+    assert c.cycle == 2 and c.config == run.config
+    assert c.peak.cycle == 2 and c.peak.sigma_yy == c.peak.attributes["sigma_yy"] > 0
+    assert run.checkpoint(0).peak is None
+    assert c.grains.rows == 200 and c.contacts.rows == len(c.contacts["i"])
+    df = c.grains.frame()
+    assert list(df.columns)[:3] == ["id", "x", "y"] and df.attrs["units"]["x"] == "m" and len(df) == 200
+    cycles = run.events_frame("cycle_completed")
+    assert list(cycles["cycle"]) == [1, 2] and list(cycles["digest"]) == [run.checkpoint(k).digest for k in (1, 2)]
+    assert c.group("/state/protocol").attributes["phase"] in ("loading", "finished")
+
+
+def test_asking_for_what_is_not_there_raises_with_the_names(run, tmp_path):
+    with pytest.raises(gs.BadInput, match=r"cycle 7: no checkpoint .*cycle-0007.h5 \(the run has cycles 0..2\)"):
+        run.checkpoint(7)
+    with pytest.raises(gs.UsageError, match=r"run.toml: cannot read \(is this a run directory\?\)"):
+        gs.open_run(tmp_path / "nothing")
