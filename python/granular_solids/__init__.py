@@ -56,7 +56,7 @@ def _pandas():
 
 def _toml_value(key, value):
     """A Python value as TOML text, for the C++ reader (which gives the messages)."""
-    if isinstance(value, bool):
+    if isinstance(value, bool) or getattr(getattr(value, "dtype", None), "kind", "") == "b":  # numpy's too
         return "true" if value else "false"
     if isinstance(value, numbers.Integral):
         return str(int(value))
@@ -193,69 +193,57 @@ def _as_config(config):
 
 # ---- Tables of arrays with units --------------------------------------------------------------
 
-class Quantities(Mapping):
-    """Named scalars (a group's attributes) with their units: ``q["width"]``, ``q.units["width"]``."""
+class _WithUnits(Mapping):
+    """Named values, each with its unit (``units``), by item or attribute: ``m["x"]``, ``m.x``."""
 
-    def __init__(self, values, units):
-        self._values, self.units = dict(values), dict(units)
+    def __init__(self, items, units):
+        self._items, self.units = dict(items), dict(units)
 
     def __getitem__(self, name):
-        return self._values[name]
+        return self._items[name]
 
     def __iter__(self):
-        return iter(self._values)
+        return iter(self._items)
 
     def __len__(self):
-        return len(self._values)
+        return len(self._items)
 
     def __getattr__(self, name):
         try:
-            return self.__dict__["_values"][name]
+            return self.__dict__["_items"][name]
         except KeyError:
             raise AttributeError(name) from None
 
+
+class Quantities(_WithUnits):
+    """Named scalars (a group's attributes) with their units: ``q["width"]``, ``q.units["width"]``."""
+
     def __repr__(self):
-        return "Quantities(" + ", ".join(f"{k}={v!r} [{self.units.get(k)}]" for k, v in self._values.items()
+        return "Quantities(" + ", ".join(f"{k}={v!r} [{self.units.get(k)}]" for k, v in self._items.items()
                                          if not (isinstance(v, str) and len(v) > 40)) + ")"
 
 
-class Table(Mapping):
+class Table(_WithUnits):
     """Equal-length columns as numpy arrays, each with its unit: ``t["x"]`` (or ``t.x``),
     ``t.units["x"]``; ``t.attributes`` holds the group's scalars; ``t.frame()`` is a pandas
     DataFrame with the units in ``df.attrs["units"]``."""
 
     def __init__(self, name, columns, units, attributes=None, description=""):
+        super().__init__(columns, units)
         self.name, self.description = name, description
-        self._columns = dict(columns)
-        self.units = dict(units)
         self.attributes = attributes if attributes is not None else Quantities({}, {})
-
-    def __getitem__(self, name):
-        return self._columns[name]
-
-    def __iter__(self):
-        return iter(self._columns)
-
-    def __len__(self):
-        return len(self._columns)
-
-    def __getattr__(self, name):
-        try:
-            return self.__dict__["_columns"][name]
-        except KeyError:
-            raise AttributeError(name) from None
 
     @property
     def rows(self):
-        return len(next(iter(self._columns.values()))) if self._columns else 0
+        return len(next(iter(self._items.values()))) if self._items else 0
 
     def frame(self):
-        df = _pandas().DataFrame(self._columns)
+        df = _pandas().DataFrame(self._items)
         df.attrs["units"] = dict(self.units)
         return df
 
     def __repr__(self):
-        cols = ", ".join(f"{n} [{self.units.get(n)}]" for n in self._columns)
+        cols = ", ".join(f"{n} [{self.units.get(n)}]" for n in self._items)
         return f"Table('{self.name}', {self.rows} rows: {cols})"
 
 
@@ -283,11 +271,10 @@ class Peak:
         self.contacts = _checkpoint_table(groups, "peak/contacts")
         self.wall_contacts = _checkpoint_table(groups, "peak/wall_contacts")
 
-    def __getattr__(self, name):
-        try:
-            return self.__dict__["attributes"][name]
-        except KeyError:
-            raise AttributeError(name) from None
+    def __getattr__(self, name):  # peak.sigma_yy: an attribute of /peak
+        if "attributes" not in self.__dict__:
+            raise AttributeError(name)
+        return getattr(self.attributes, name)
 
     def __repr__(self):
         return (f"Peak(cycle={self.attributes.get('cycle')}, sigma_yy={self.attributes.get('sigma_yy')} Pa, "
