@@ -14,32 +14,17 @@
 #include <system_error>
 #include <vector>
 
-// cereal's JSON archive configures rapidjson (assertions throw); including it first keeps every
-// use of rapidjson in the program under one configuration (as checkpoints/journal.cpp does).
-#include <cereal/archives/json.hpp>
-#if __has_include(<cereal/external/rapidjson/prettywriter.h>)
-#include <cereal/external/rapidjson/prettywriter.h>
-#include <cereal/external/rapidjson/stringbuffer.h>
-#else
-#include <rapidjson/prettywriter.h>
-#include <rapidjson/stringbuffer.h>
-#endif
-
 #include "analyzer/csv.hpp"
 #include "checkpoints/checkpoint.hpp"
+#include "checkpoints/json.hpp"
 
 namespace gs::analysis {
 namespace {
 
-#if defined(CEREAL_RAPIDJSON_NAMESPACE)
-namespace rj = CEREAL_RAPIDJSON_NAMESPACE;
-#else
-namespace rj = RAPIDJSON_NAMESPACE;
-#endif
+namespace rj = json::rj;
 namespace fs = std::filesystem;
 
-// Default flags: Debian's rapidjson 1.1 PrettyWriter does not compile with other write flags.
-using Json = rj::PrettyWriter<rj::StringBuffer>;
+using Json = json::PrettyWriter;
 
 [[noreturn]] void fail(const fs::path& file, const std::string& what) {
   throw std::runtime_error("analysis output " + file.string() + ": " + what);
@@ -52,15 +37,6 @@ void check_table(const std::string& name, const Table& t) {
     if (t.columns[c].size() != t.rows())
       throw std::logic_error("table " + name + ": column " + t.names[c] + " has " + std::to_string(t.columns[c].size()) +
                              " rows, the first has " + std::to_string(t.rows()));
-}
-
-void json_string(Json& w, const std::string& s) { w.String(s.data(), static_cast<rj::SizeType>(s.size())); }
-
-void json_number(Json& w, double v) {
-  if (std::isfinite(v))
-    w.Double(v);
-  else
-    w.Null();  // JSON has no NaN or infinity
 }
 
 void write_file(const fs::path& file, const std::string& text) {
@@ -85,7 +61,7 @@ void write_summary_json(const Report& r, const fs::path& file) {
   w.SetIndent(' ', 2);
   w.StartObject();
   w.Key("format");
-  json_string(w, kSummaryFormat);
+  json::string(w, kSummaryFormat);
   w.Key("format_version");
   w.Int(kSummaryVersion);
   w.Key("sections");
@@ -97,16 +73,16 @@ void write_summary_json(const Report& r, const fs::path& file) {
       w.Key(name.c_str());
       w.StartObject();
       w.Key("value");
-      json_number(w, s.value);
+      json::number(w, s.value);
       w.Key("error");
       if (s.error >= 0)
-        json_number(w, s.error);
+        json::number(w, s.error);
       else
         w.Null();
       w.Key("unit");
-      json_string(w, s.unit);
+      json::string(w, s.unit);
       w.Key("meaning");
-      json_string(w, s.meaning);
+      json::string(w, s.meaning);
       w.EndObject();
     }
     w.EndObject();
@@ -119,7 +95,7 @@ void write_summary_json(const Report& r, const fs::path& file) {
     w.StartObject();
     for (const auto& [name, text] : texts) {
       w.Key(name.c_str());
-      json_string(w, text);
+      json::string(w, text);
     }
     w.EndObject();
   }
@@ -130,23 +106,23 @@ void write_summary_json(const Report& r, const fs::path& file) {
     w.Key(name.c_str());
     w.StartObject();
     w.Key("description");
-    json_string(w, t.description);
+    json::string(w, t.description);
     w.Key("rows");
     w.Uint64(t.rows());
     w.Key("csv");
-    json_string(w, name + ".csv");
+    json::string(w, name + ".csv");
     w.Key("csv_columns");
-    json_string(w, sidecar_path(name + ".csv").string());
+    json::string(w, sidecar_path(name + ".csv").string());
     w.Key("hdf5");
-    json_string(w, "results.h5:/" + name);
+    json::string(w, "results.h5:/" + name);
     w.Key("columns");
     w.StartArray();
     for (std::size_t c = 0; c < t.names.size(); ++c) {
       w.StartObject();
       w.Key("name");
-      json_string(w, t.names[c]);
+      json::string(w, t.names[c]);
       w.Key("unit");
-      json_string(w, t.units[c]);
+      json::string(w, t.units[c]);
       w.EndObject();
     }
     w.EndArray();

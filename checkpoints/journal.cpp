@@ -18,34 +18,19 @@
 #include <sstream>
 #include <stdexcept>
 
-// cereal's JSON archive configures rapidjson (assertions throw); including it first keeps
-// every use of rapidjson in the program under that one configuration.
-#include <cereal/archives/json.hpp>
-#if __has_include(<cereal/external/rapidjson/stringbuffer.h>)
-#include <cereal/external/rapidjson/error/en.h>
-#include <cereal/external/rapidjson/stringbuffer.h>
-#else
-#include <rapidjson/error/en.h>
-#include <rapidjson/stringbuffer.h>
-#endif
+#include "checkpoints/json.hpp"
 
 namespace gs::ckpt {
 namespace {
 
-#if defined(CEREAL_RAPIDJSON_NAMESPACE)
-namespace rj = CEREAL_RAPIDJSON_NAMESPACE;
-#else
-namespace rj = RAPIDJSON_NAMESPACE;
-#endif
+namespace rj = json::rj;
 
 namespace fs = std::filesystem;
 
 // Keys the journal writes itself; an event field with one of these names would shadow them.
 constexpr const char* kReservedKeys[] = {"seq", "event", "wall_time"};
 
-// Strict UTF-8 on output: a journal line must be valid JSON for any reader (jq, Python).
-using LineWriter =
-    rj::Writer<rj::StringBuffer, rj::UTF8<>, rj::UTF8<>, rj::CrtAllocator, rj::kWriteValidateEncodingFlag>;
+using json::LineWriter;  // strict UTF-8: a journal line must be valid JSON for any reader
 
 // Full precision so that every double written by Grisu2 reads back to the same bits.
 constexpr unsigned kParseFlags = rj::kParseFullPrecisionFlag | rj::kParseNanAndInfFlag;

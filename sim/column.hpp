@@ -1,7 +1,6 @@
 #pragma once
 // Column<T>: the engine's per-grain and per-pair arrays (std::vector with ColumnAllocator).
-// What the allocator does differently from std::allocator, and why (docs/PERFORMANCE.md,
-// "Where the arrays live"):
+// What the allocator does differently from std::allocator, and why:
 // - every array starts on a 64-byte boundary (a cache line, an AVX-512 register);
 // - an array of 256 KiB or more gets its own mapping, and its start is staggered by a
 //   different number of cache lines for each array. The step loop reads up to twenty arrays
