@@ -22,6 +22,7 @@
 namespace fs = std::filesystem;
 using gs::test::Result;
 using gs::test::shell;
+using gs::test::slurp;
 namespace ckpt = gs::ckpt;
 
 namespace {
@@ -29,12 +30,7 @@ namespace {
 const std::string kSim = std::string(GS_BINARY_DIR) + "/sim/granular-sim";
 const std::string kAnalyze = std::string(GS_BINARY_DIR) + "/analyzer/granular-analyze";
 
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gs-one-writer-" + name + "-" + std::to_string(getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path scratch(const std::string& name) { return gs::test::scratch("one-writer", name); }
 
 // 150 grains cycled 8 times at I = 3e-4: about a second of loading, long enough for a second
 // process to arrive while the first one writes.
@@ -44,13 +40,6 @@ fs::path config_file(const fs::path& dir) {
                       "[compaction]\nwall_speed = 10.0\nrelax_max_time = 0.003\n"
                       "[loading]\ninertial_number = 3e-4\nsamples_per_branch = 20\nmax_cycles = 8\nmin_cycles = 8\n";
   return f;
-}
-
-std::string slurp(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
 }
 
 // Every file of RUN (relative name -> bytes), the writer lock excepted.

@@ -27,16 +27,12 @@ namespace {
 
 using gs::test::Result;
 using gs::test::shell;
+using gs::test::slurp;
 
 std::string sweep_bin() { return std::string(GS_BINARY_DIR) + "/sweep/granular-sweep"; }
 Result sweep(const std::string& args, const std::string& env = "") { return shell(env + " " + sweep_bin() + " " + args); }
 
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("gs-sweep-cli-" + name + "-" + std::to_string(getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path scratch(const std::string& name) { return gs::test::scratch("sweep-cli", name); }
 
 // Two points of 60 grains, 3 cycles each: about a second per point.
 fs::path tiny_design(const fs::path& dir) {
@@ -58,13 +54,6 @@ fs::path four_point_design(const fs::path& dir, double inertial_number = 1e-3) {
                       "[loading]\ninertial_number = "
                    << inertial_number << "\nsamples_per_branch = 20\nmax_cycles = 3\nmin_cycles = 3\n";
   return f;
-}
-
-std::string slurp(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
 }
 
 // Lines of DIR/results.csv that are rows (the header and blank lines left out).
