@@ -2,7 +2,9 @@
 // uniaxial load (Petit & Medina). Exit codes: 0 success, 1 run failure, 2 bad usage or input.
 #include <CLI/CLI.hpp>
 
+#include <atomic>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -92,6 +94,19 @@ std::string analyzer_command() {
     return ec || relative.empty() || relative.size() >= absolute.size() ? absolute : relative;
   }
   return "granular-analyze";
+}
+
+// Ctrl-C or SIGTERM (a batch system's stop): the run ends at its next sample, journals where it
+// stopped and exits 130, resumable. A second signal ends the process at once.
+std::atomic<bool> g_stop{false};
+extern "C" void request_stop(int sig) {
+  g_stop.store(true);
+  std::signal(sig, SIG_DFL);
+}
+void stop_cleanly_on_signals(gs::RunOptions& opt) {
+  opt.stop_requested = &g_stop;
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
 }
 
 // After a run that finished, the command that analyses it.
@@ -202,6 +217,7 @@ int main(int argc, char** argv) {
     opt.threads = threads;
     opt.stop_after_cycle = max_cycles;
     opt.progress = !quiet;
+    if (*run || *resume) stop_cleanly_on_signals(opt);
     if (*run) {
       const gs::Config cfg = config_path.empty() ? gs::Config{} : gs::load_config(config_path);
       return suggest_analysis(gs::run_new(cfg, out_dir, opt), out_dir, opt);

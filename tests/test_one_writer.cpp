@@ -1,7 +1,8 @@
 // One writer per run directory (checkpoints/run_directory.hpp): the lock excludes a second
 // writer in this process and in others, dies with its holder (kill -9 included), and makes a
 // second `resume` or `run` exit 2 naming the holder without writing anything; the analyzer
-// reads a run while it is written. Also the run directory's file names and listing.
+// reads a run while it is written; Ctrl-C ends a run cleanly and lets go of the lock. Also the
+// run directory's file names and listing.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -259,5 +260,39 @@ TEST(OneWriter, TheAnalyzerReadsARunWhileItIsWritten) {
   }
   EXPECT_GT(ok, 0) << "no analysis succeeded during the run (" << calls << " calls)";
   for (int i = 0; i < 1000 && !fs::exists(d / "done"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  fs::remove_all(d);
+}
+
+TEST(Interrupt, SigintEndsTheRunAtASampleReleasesTheLockAndResumeEndsBitIdentical) {
+  const fs::path d = scratch("sigint");
+  const fs::path whole = d / "whole";
+  ASSERT_EQ(shell(kSim + " run " + config_file(d).string() + " --out " + whole.string()).code, 0);
+  const fs::path run = d / "run";
+  ASSERT_EQ(shell("(" + kSim + " run " + config_file(d).string() + " --out " + run.string() + "; echo $? > " +
+                  (d / "rc").string() + ") >/dev/null 2>&1 &")
+                .code,
+            0);
+  pid_t holder = 0;
+  for (int i = 0; i < 4000 && holder == 0; ++i) {
+    const std::string lock = slurp(run / ckpt::kWriterLockFile);
+    if (lock.rfind("pid ", 0) == 0 && fs::exists(run / ckpt::kJournalFile) &&
+        event_counts(run)["cycle_completed"] >= 1)
+      holder = std::stoi(lock.substr(4));
+    else
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_GT(holder, 0) << "the run never reached its first cycle";
+  ASSERT_EQ(kill(holder, SIGINT), 0);
+  for (int i = 0; i < 2000 && slurp(d / "rc").empty(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const std::string rc = slurp(d / "rc");
+  ASSERT_FALSE(rc.empty()) << "the run did not end after SIGINT";
+  const auto n = event_counts(run);
+  if (n.count("run_finished")) GTEST_SKIP() << "the run finished before SIGINT arrived";
+  EXPECT_EQ(std::stoi(rc), 130);
+  EXPECT_EQ(n.at("run_stopped"), 1);
+  EXPECT_FALSE(fs::exists(run / ckpt::kWriterLockFile));
+  const Result again = shell(kSim + " resume " + run.string());
+  EXPECT_EQ(again.code, 0) << again.output;
+  EXPECT_EQ(digests(run), digests(whole));
   fs::remove_all(d);
 }
