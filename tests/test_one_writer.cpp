@@ -203,7 +203,9 @@ TEST(OneWriter, TwoResumesAtOnceWriteEveryEventOnce) {
   EXPECT_TRUE((a_ok && b_refused) || (b_ok && a_refused) || (a_ok && b_ok))
       << both.output << slurp(d / "a.log") << slurp(d / "b.log");
   const std::string refused_log = slurp(d / (a_refused ? "a.log" : "b.log"));
-  if (a_refused || b_refused) EXPECT_NE(refused_log.find("being written by pid"), std::string::npos) << refused_log;
+  if (a_refused || b_refused) {
+    EXPECT_NE(refused_log.find("being written by pid"), std::string::npos) << refused_log;
+  }
   const auto n = event_counts(run);
   EXPECT_EQ(n.at("run_started"), 1);
   EXPECT_EQ(n.at("run_resumed"), 1);
@@ -254,8 +256,11 @@ TEST(OneWriter, TheAnalyzerReadsARunWhileItIsWritten) {
     const Result a = shell(kAnalyze + " " + run.string() + " --no-figures --out " + (d / "analysis").string());
     // Before the first cycle there is nothing to analyse (exit 2, saying so); after it every
     // call succeeds. Never a failure to read a checkpoint half written.
-    if (a.code == 0) ++ok;
-    else EXPECT_EQ(a.code, 2) << a.output;
+    if (a.code == 0) {
+      ++ok;
+    } else {
+      EXPECT_EQ(a.code, 2) << a.output;
+    }
     EXPECT_EQ(a.output.find("HDF5"), std::string::npos) << a.output;
   }
   EXPECT_GT(ok, 0) << "no analysis succeeded during the run (" << calls << " calls)";

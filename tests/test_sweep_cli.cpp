@@ -227,7 +227,9 @@ TEST(SweepCli, TwoSweepsOnOneDirectoryNeverRunAPointTwice) {
     const bool ok = both.output.find(std::string(who) + "=0") != std::string::npos;
     const bool refused = both.output.find(std::string(who) + "=2") != std::string::npos;
     EXPECT_TRUE(ok || refused) << logs;
-    if (refused) EXPECT_NE(logs.find("being written by another process, skipped"), std::string::npos) << logs;
+    if (refused) {
+      EXPECT_NE(logs.find("being written by another process, skipped"), std::string::npos) << logs;
+    }
   }
   // Every point ran once, start to end: no resume, no event twice, one row each.
   for (const auto& run : fs::directory_iterator(d / "s" / "runs")) {
