@@ -75,7 +75,12 @@ Result run(const std::string& args, const fs::path& scratch) {
   return r;
 }
 
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+std::string q(const fs::path& p) {
+  std::string quoted(1, '\'');
+  quoted += p.string();
+  quoted += '\'';
+  return quoted;
+}
 
 class AnalyzeCli : public ::testing::Test {
  protected:
@@ -141,7 +146,8 @@ TEST_F(AnalyzeCli, AnalysesASimulatorRunEndToEnd) {
     EXPECT_EQ(sidecar, out / (name + "-columns.csv"));
     std::string names, units = "column,unit,description\n";
     for (const auto& c : t.value["columns"].GetArray()) {
-      names += (names.empty() ? "" : ",") + std::string(c["name"].GetString());
+      if (!names.empty()) names += ',';
+      names += c["name"].GetString();
       units += std::string(c["name"].GetString()) + "," + c["unit"].GetString() + ",\n";
       EXPECT_EQ(h5.group(name).unit(c["name"].GetString()), c["unit"].GetString()) << name << " " << c["name"].GetString();
       EXPECT_FALSE(h5.group(name).unit(c["name"].GetString()).empty()) << name << " " << c["name"].GetString();
@@ -166,7 +172,9 @@ TEST_F(AnalyzeCli, AnalysesASimulatorRunEndToEnd) {
     for (std::istringstream fs_(first + ","); std::getline(fs_, first, ',');) f.push_back(first);
     ASSERT_EQ(h.size(), f.size()) << first;
     for (std::size_t k = 0; k < h.size(); ++k)
-      if (h[k] == "loop_distance") EXPECT_EQ(f[k], "") << "loop_distance of cycle 1";
+      if (h[k] == "loop_distance") {
+        EXPECT_EQ(f[k], "") << "loop_distance of cycle 1";
+      }
   }
   EXPECT_EQ(h5.group("hysteresis/cycles").doubles("cycle", "").size(), 3u);
 

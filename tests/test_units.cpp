@@ -287,8 +287,9 @@ TEST_F(FreshRun, TheFirstLoopDistanceIsNaNInTheCheckpointNullInTheJournalAndADas
   for (const std::string& line : completed) EXPECT_EQ(line.find(":-1.0"), std::string::npos) << line;
   // Read back: NaN.
   for (const auto& e : ckpt::read_journal(run() / ckpt::kJournalFile).events)
-    if (e.type == "cycle_completed" && std::get<std::int64_t>(*e.find("cycle")) == 1)
+    if (e.type == "cycle_completed" && std::get<std::int64_t>(*e.find("cycle")) == 1) {
       EXPECT_TRUE(std::isnan(std::get<double>(*e.find("loop_distance"))));
+    }
 
   // The console's cycle line: "-" in the loop-distance column (the third).
   std::istringstream console(output_->output);
