@@ -100,7 +100,7 @@ Report analyze_run(const RunData& run, const Cycle& chosen, const AnalyzeOptions
   const auto d = c.root.find("state_digest");
   const std::string digest = d != c.root.end() && std::holds_alternative<std::string>(d->second)
                                  ? std::get<std::string>(d->second) : "";
-  report.text("run", "cache_key", analysis_cache_key(std::string(ckpt::kCheckpointsDir) + "/" + chosen.file.filename().string(), digest, o));
+  report.text("run", "cache_key", analysis_cache_key(ckpt::checkpoint_relative(chosen.file.filename().string()), digest, o));
   return report;
 }
 

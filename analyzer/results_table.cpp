@@ -936,7 +936,7 @@ RunAnalysis report_from_row(const ResultsTable& t, std::size_t r) {
   scalars_from_row(value, rep);
   rep.text("run", "point", ra.name);
   rep.text("run", "config_digest", t.cell(r, "config_digest"));
-  rep.text("run", "analysed_checkpoint", std::string(ckpt::kCheckpointsDir) + "/" + t.cell(r, "checkpoint"));
+  rep.text("run", "analysed_checkpoint", ckpt::checkpoint_relative(t.cell(r, "checkpoint")));
   rep.text("run", "checkpoint_digest", t.cell(r, "checkpoint_digest"));
   rep.text("run", "producer", t.cell(r, "producer"));
   rep.tables["network/fn_by_length"] = length_table_from_row(value);

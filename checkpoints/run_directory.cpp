@@ -42,9 +42,9 @@ fs::path checkpoint_path(const fs::path& run_dir, std::int64_t cycle) {
   return run_dir / kCheckpointsDir / checkpoint_file_name(cycle);
 }
 
-std::string checkpoint_relative(std::int64_t cycle) {
-  return std::string(kCheckpointsDir) + "/" + checkpoint_file_name(cycle);
-}
+std::string checkpoint_relative(const std::string& file_name) { return std::string(kCheckpointsDir) + "/" + file_name; }
+
+std::string checkpoint_relative(std::int64_t cycle) { return checkpoint_relative(checkpoint_file_name(cycle)); }
 
 std::vector<ListedCheckpoint> list_checkpoints(const fs::path& run_dir) {
   std::vector<ListedCheckpoint> out;

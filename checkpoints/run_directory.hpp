@@ -30,9 +30,11 @@ std::string checkpoint_file_name(std::int64_t cycle);
 // (so "cycle-0003.h5.tmp", "cycle-0003.h5.rejected" and "cycle-3.h5" are not checkpoints).
 std::optional<std::int64_t> checkpoint_cycle(const std::string& file_name);
 
-// RUN/checkpoints/cycle-N.h5, and RUN/checkpoints/cycle-N.h5 relative to RUN (for events).
+// RUN/checkpoints/cycle-N.h5, and "checkpoints/cycle-N.h5" (or "checkpoints/FILE_NAME"), the
+// name relative to RUN that events and reports use.
 std::filesystem::path checkpoint_path(const std::filesystem::path& run_dir, std::int64_t cycle);
 std::string checkpoint_relative(std::int64_t cycle);
+std::string checkpoint_relative(const std::string& file_name);
 
 struct ListedCheckpoint {
   std::int64_t cycle;

@@ -168,7 +168,7 @@ class Driver {
           if (const int rc = settle(); rc != 0) return rc;
           ckpt::Event fin = make_event("run_finished");
           fin.with("reason", proto.state().finish_reason).with("cycles", cycle).with("step", s.step)
-              .with("checkpoint", std::string(ckpt::kCheckpointsDir) + "/" + name);
+              .with("checkpoint", ckpt::checkpoint_relative(name));
           with_timing(fin, proto, loop_start);
           journal_.append(fin);
           view_.line("finished: " + proto.state().finish_reason + " after cycle " + std::to_string(cycle) +
@@ -306,10 +306,10 @@ class Driver {
     background_seconds_ += o.receipt.seconds;
     if (ckpt::fault_point("checkpoint.renamed")) ckpt::die();
     ckpt::Event& main_event = boundary_event(p.report);
-    main_event.with("checkpoint", std::string(ckpt::kCheckpointsDir) + "/" + p.name).with("digest", o.receipt.digest)
+    main_event.with("checkpoint", ckpt::checkpoint_relative(p.name)).with("digest", o.receipt.digest)
         .with("write_seconds", o.receipt.write_seconds).with("bytes", o.receipt.bytes);
     for (auto& e : p.report.events) journal_.append(e);
-    set_last_checkpoint(p.cycle, std::string(ckpt::kCheckpointsDir) + "/" + p.name);
+    set_last_checkpoint(p.cycle, ckpt::checkpoint_relative(p.name));
     persist_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     report(p.report.kind, main_event, p.name);
     return 0;
@@ -546,12 +546,11 @@ int resume_run(const fs::path& run_dir, const RunOptions& opt) {
 
   // The newest checkpoint that reads, verifies and belongs to this run; skipped ones are
   // journaled with the reason and kept (renamed) as evidence.
-  std::vector<ckpt::ListedCheckpoint> found = ckpt::list_checkpoints(run_dir);
-  std::reverse(found.begin(), found.end());
+  const std::vector<ckpt::ListedCheckpoint> found = ckpt::list_checkpoints(run_dir);
   std::optional<Restored> restored;
   fs::path from;
-  for (const auto& [k, file] : found) {
-    (void)k;
+  for (auto newest = found.rbegin(); newest != found.rend(); ++newest) {
+    const fs::path& file = newest->file;
     try {
       ckpt::Checkpoint c = ckpt::read(file);
       const auto id = c.root.find("run_id");
@@ -565,8 +564,8 @@ int resume_run(const fs::path& run_dir, const RunOptions& opt) {
       // Keep the evidence: the file is renamed, never overwritten by the cycle run again.
       const fs::path kept = set_aside(file);
       ckpt::Event skip = make_event("checkpoint_skipped");
-      skip.with("checkpoint", std::string(ckpt::kCheckpointsDir) + "/" + file.filename().string()).with("reason", std::string(err.what()))
-          .with("kept_as", std::string(ckpt::kCheckpointsDir) + "/" + kept.filename().string());
+      skip.with("checkpoint", ckpt::checkpoint_relative(file.filename().string())).with("reason", std::string(err.what()))
+          .with("kept_as", ckpt::checkpoint_relative(kept.filename().string()));
       driver.journal().append(skip);
       std::cerr << "granular-sim: skipping " << file.string() << ": " << err.what() << " (kept as "
                 << kept.filename().string() << ")\n";
@@ -574,7 +573,7 @@ int resume_run(const fs::path& run_dir, const RunOptions& opt) {
   }
   if (restored) {
     Restored& r = *restored;
-    const std::string name = std::string(ckpt::kCheckpointsDir) + "/" + from.filename().string();
+    const std::string name = ckpt::checkpoint_relative(from.filename().string());
     // A finished run whose journal says so is left as it is: resuming it again writes nothing.
     if (r.protocol.phase == Phase::Finished) {
       const JournalRecord j = journal_record(driver.journal().path(), name);
