@@ -38,7 +38,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(cereal REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(Threads REQUIRED)  # the checkpoint writer thread (sim/runner.cpp)
+find_package(Threads REQUIRED)  # the checkpoint writer thread (app/runner.cpp)
 # Debian installs both a serial and an MPI HDF5; the checkpoint contract uses the serial one.
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-serial)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
@@ -89,6 +89,7 @@ configure_file(sim/version.hpp.in ${CMAKE_BINARY_DIR}/generated/gs/version.hpp @
 
 add_subdirectory(checkpoints)
 add_subdirectory(sim)
+add_subdirectory(app)
 add_subdirectory(analyzer)
 add_subdirectory(sweep)
 if(GS_BUILD_TESTS)

@@ -1,10 +1,10 @@
 # Google Benchmark programs (not run by ctest: timings belong to benchmarks, not tests).
 add_executable(bench_step bench_step.cpp)
-target_link_libraries(bench_step PRIVATE gs_engine benchmark::benchmark)
+target_link_libraries(bench_step PRIVATE gs_app benchmark::benchmark)
 
 # Whole-run throughput of a short compression from a checkpoint (scripts/bench runs it beside
 # LAMMPS on the same exported packing); a plain program, not a Google Benchmark.
 add_executable(bench_run bench_run.cpp)
-target_link_libraries(bench_run PRIVATE gs_engine)
+target_link_libraries(bench_run PRIVATE gs_app)
 add_executable(bench_kernels bench_kernels.cpp)
-target_link_libraries(bench_kernels PRIVATE gs_engine benchmark::benchmark)
+target_link_libraries(bench_kernels PRIVATE gs_app benchmark::benchmark)

@@ -11,8 +11,8 @@
 #include "sim/config.hpp"
 #include "sim/generate.hpp"
 #include "sim/protocol.hpp"
-#include "sim/snapshot.hpp"
-#include "sim/tile.hpp"
+#include "app/snapshot.hpp"
+#include "app/tile.hpp"
 
 namespace gs::bench {
 

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "benchmarks/bench_common.hpp"
+#include "app/host.hpp"
 #include "sim/kernel.hpp"
 
 namespace {

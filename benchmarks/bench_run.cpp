@@ -31,7 +31,7 @@
 #include "sim/generate.hpp"
 #include "sim/kernel.hpp"
 #include "sim/measure.hpp"
-#include "sim/snapshot.hpp"
+#include "app/snapshot.hpp"
 #include "sim/system.hpp"
 
 namespace {

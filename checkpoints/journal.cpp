@@ -225,12 +225,6 @@ std::string decode_line(const std::string& line, Event& e) {
 
 }  // namespace
 
-const EventValue* Event::find(const std::string& key) const {
-  for (const auto& [k, v] : fields)
-    if (k == key) return &v;
-  return nullptr;
-}
-
 Journal::Journal(std::filesystem::path file) : file_(std::move(file)) {
   next_seq_ = open_journal(file_);
 }

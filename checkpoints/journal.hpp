@@ -8,22 +8,9 @@
 #include <variant>
 #include <vector>
 
+#include "checkpoints/event.hpp"
+
 namespace gs::ckpt {
-
-using EventValue = std::variant<std::int64_t, double, bool, std::string>;
-
-struct Event {
-  std::string type;  // "run_started", "packing_generated", "compaction_done", "cycle_peak",
-                     // "cycle_completed", "limit_cycle_reached", "run_finished",
-                     // "run_resumed", "run_failed", ...
-  std::vector<std::pair<std::string, EventValue>> fields;  // in output order
-
-  Event& with(std::string key, EventValue value) {
-    fields.emplace_back(std::move(key), std::move(value));
-    return *this;
-  }
-  const EventValue* find(const std::string& key) const;
-};
 
 // Appends events to RUN/journal.jsonl. Each line is {"seq":n,"event":type,"wall_time":ISO-8601
 // UTC, ...fields}; seq continues from the lines already in the file. wall_time is informational

@@ -3,7 +3,7 @@
 // sidecars, run.toml, the LAMMPS export), and one checkpoint boundary's disk work as one call
 // (the atomic write, the read-back that proves what is on disk verifies, the XDMF sidecar).
 // write_verified owns its copy of the checkpoint and touches nothing else, so the runner runs
-// it on a second thread while the simulation goes on (sim/runner.cpp, docs/CHECKPOINT.md
+// it on a second thread while the simulation goes on (app/runner.cpp, docs/CHECKPOINT.md
 // "Writing in the background").
 #include <cstdint>
 #include <filesystem>

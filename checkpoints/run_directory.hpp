@@ -8,7 +8,7 @@
 //   RUN/writer.lock               held (flock) by the one process writing the run; absent or
 //                                 stale when none is
 //
-// The writer (sim/runner.cpp), the analyzer, the sweep and the XDMF writer all name files
+// The writer (app/runner.cpp), the analyzer, the sweep and the XDMF writer all name files
 // through this header; nothing else spells these names.
 #include <cstdint>
 #include <filesystem>

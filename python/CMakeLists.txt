@@ -4,7 +4,7 @@
 # The package is assembled in BUILD/python/granular_solids, importable with
 # PYTHONPATH=BUILD/python, and installed into Python's dist-packages under the install prefix.
 pybind11_add_module(_core MODULE NO_EXTRAS core.cpp)
-target_link_libraries(_core PRIVATE gs_engine gs_analysis)
+target_link_libraries(_core PRIVATE gs_app gs_analysis)
 # The static libraries' symbols stay inside the module.
 target_link_options(_core PRIVATE -Wl,--exclude-libs,ALL)
 set(gs_package_dir ${CMAKE_CURRENT_BINARY_DIR}/granular_solids)

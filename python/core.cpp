@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "analyzer/analyze.hpp"
+#include "app/config_file.hpp"
 #include "analyzer/output.hpp"
 #include "analyzer/report.hpp"
 #include "analyzer/run_data.hpp"
@@ -35,7 +36,7 @@
 #include "gs/version.hpp"
 #include "sim/config.hpp"
 #include "sim/generate.hpp"
-#include "sim/runner.hpp"
+#include "app/runner.hpp"
 
 namespace py = pybind11;
 namespace fs = std::filesystem;

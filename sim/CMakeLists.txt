@@ -7,12 +7,14 @@ if(GS_WITH_SUNDIALS)
   target_compile_definitions(gs_config PUBLIC GS_HAVE_SUNDIALS)
 endif()
 
-# The engine: state, contact law, neighbours, forces, integrator, measures, protocol, and the
-# mapping to the checkpoint contract. Used by every binary.
+# The engine: state, model, contact laws, neighbours, forces, kicks, integrators, measures and
+# the protocol. It opens no file and links nothing of the checkpoint contract: it reports its
+# transitions as events (checkpoints/event.hpp, a header-only value type) and leaves every
+# file to the application (app/). tests/test_architecture.py checks both.
 add_library(gs_engine STATIC
-  column.cpp system.cpp kicks.cpp kernel_variant.cpp neighbors.cpp forces.cpp model.cpp measure.cpp generate.cpp protocol.cpp stationarity.cpp snapshot.cpp runner.cpp
-  integrator.cpp integrator_compare.cpp lammps.cpp tile.cpp packing_input.cpp)
-target_link_libraries(gs_engine PUBLIC gs_config gs_checkpoints Eigen3::Eigen PkgConfig::XXHASH Threads::Threads)
+  column.cpp system.cpp kicks.cpp kernel_variant.cpp neighbors.cpp forces.cpp model.cpp measure.cpp generate.cpp
+  protocol.cpp stationarity.cpp integrator.cpp)
+target_link_libraries(gs_engine PUBLIC gs_config Eigen3::Eigen)
 # The step loop's kernels: std::sqrt without errno (the result is the same correctly rounded
 # value; errno is never read) so that the pair loop vectorises (docs/PERFORMANCE.md). The
 # kernels' files also without trapping math (no program reads the floating-point exception
@@ -30,6 +32,3 @@ endif()
 if(GS_WITH_OPENMP)
   target_link_libraries(gs_engine PUBLIC OpenMP::OpenMP_CXX)
 endif()
-
-add_executable(granular-sim main.cpp)
-target_link_libraries(granular-sim PRIVATE gs_engine CLI11::CLI11)

@@ -9,8 +9,6 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <iterator>
 #include <limits>
 #include <numbers>
@@ -24,6 +22,7 @@
 #include <variant>
 
 #include "checkpoints/json.hpp"
+#include "sim/material.hpp"
 
 namespace gs {
 namespace {
@@ -715,9 +714,6 @@ toml::table parse_toml(const std::string& text, const std::string& file_name) {
 
 // Random sequential placement of disks jams near an area fraction of 0.55; 0.5 leaves room.
 constexpr double kMaxPlacementFraction = 0.5;
-// Velocity Verlet is stable for dt < t_c / pi; a tenth of t_c also covers the tangential mode
-// of disks, whose period is shorter by about sqrt(3 k_s / k_n) ~ 1.7.
-constexpr double kMaxStepOverContactTime = 0.1;
 
 // Radii uniform in Rav [1 - delta, 1 + delta] give <r^2> = Rav^2 (1 + delta^2 / 3); width and
 // height are in units of Rav, so the expected area fraction is free of Rav.
@@ -957,52 +953,12 @@ bool sundials_available() {
 #endif
 }
 
-double young_modulus_of(const Config& c) {
-  const double nu = c.contact.poisson_ratio;
-  return 2.0 * (1.0 - nu * nu) * effective_young_modulus(c);
-}
-
-double effective_young_modulus(const Config& c) {
-  const double nu = c.contact.poisson_ratio;
-  if (c.contact.match_overlap <= 0.0) return c.contact.young_modulus / (2.0 * (1.0 - nu * nu));
-  // S_n = 2 E* a, a = sqrt(R* xi_ref) = Rav sqrt(match_overlap / 2).
-  const double a = c.packing.mean_radius * std::sqrt(0.5 * c.contact.match_overlap);
-  return c.contact.normal_stiffness / (2.0 * a);
-}
-
-double contact_time(const Config& c, double r) {
-  const double m_min = c.packing.density * std::numbers::pi * r * r;  // per thickness
-  const double m_eff = 0.5 * m_min;                                   // reduced mass
-  // Undamped: damping only lengthens the contact, so this is the conservative duration.
-  if (c.contact.law != "hertz_mindlin") return std::numbers::pi * std::sqrt(m_eff / c.contact.normal_stiffness);
-  // Hertz: the stiffest contact the overlap check lets a run reach, xi = max_overlap r, R* = r/2.
-  const double sn = 2.0 * effective_young_modulus(c) * r * std::sqrt(0.5 * c.safety.max_overlap);
-  return std::numbers::pi * std::sqrt(m_eff / sn);
-}
-
-double contact_time_min(const Config& c) {
-  return contact_time(c, c.packing.mean_radius * (1.0 - c.packing.polydispersity));
-}
-
 Config parse_config(const std::string& toml_text, const std::string& file_name) {
   const toml::table doc = parse_toml(toml_text, file_name);
   Config c;
   for (const Entry& e : entries_in_file_order(doc)) assign(e, c, file_name);
   check_across_keys(c, file_name);
   return c;
-}
-
-Config load_config(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::exists(path, ec))
-    throw ConfigError(path + ": configuration file does not exist");
-  if (!fs::is_regular_file(path, ec))
-    throw ConfigError(path + ": configuration file is not a regular file");
-  std::ifstream in(path, std::ios::binary);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in.is_open() || in.bad()) throw ConfigError(path + ": configuration file cannot be read");
-  return parse_config(text, path);
 }
 
 std::string to_toml(const Config& c) {

@@ -135,7 +135,6 @@ const std::vector<ParameterInfo>& parameter_table();
 // types and out-of-range values throw ConfigError naming file and key. Missing keys take the
 // defaults. Cross-key checks (grains fit in the box, dt below the stability limit) included.
 Config parse_config(const std::string& toml_text, const std::string& file_name);
-Config load_config(const std::string& path);  // reads the file; missing file -> ConfigError
 
 // The fully resolved configuration as TOML (every key, defaults filled in), parseable back to
 // an identical Config. Written to RUN/run.toml and into every checkpoint.
@@ -161,21 +160,5 @@ void check_config(const Config& c, const std::string& where);
 const char* integrator_name(IntegratorMethod m);
 // Whether this build has the SUNDIALS integrators (CMake option GS_WITH_SUNDIALS).
 bool sundials_available();
-
-// Undamped contact duration of the two smallest grains, t_c = pi sqrt(m_eff / k_n) with
-// m_eff = m_min / 2 and m_min = rho pi (Rav (1 - delta))^2 (mass per unit thickness) [s].
-// The engine derives dt from it (time.step_fraction) and time.step is checked against it.
-// With contact.law = "hertz_mindlin" the stiffness grows with the overlap, and t_c is that of
-// the stiffness at the largest overlap a run accepts, safety.max_overlap x r_min
-// (docs/CONTACT_LAWS.md): pi sqrt(m_eff / S_n), S_n = 2 E* sqrt(R* xi), R* = r_min / 2.
-double contact_time_min(const Config& c);
-// The same for two grains of radius r (the engine uses the packing's smallest radius).
-double contact_time(const Config& c, double r);
-// Hertz-Mindlin's effective Young modulus E* = E / (2 (1 - nu^2)) of the run [Pa], E from
-// contact.young_modulus or, with contact.match_overlap > 0, from equal normal stiffness with
-// the linear law: 2 E* sqrt(R* xi_ref) = k_n for R* = Rav / 2, xi_ref = match_overlap Rav.
-double effective_young_modulus(const Config& c);
-// The Young modulus E that this gives [Pa].
-double young_modulus_of(const Config& c);
 
 }  // namespace gs

@@ -3,13 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <numeric>
 #include <sstream>
-#include <string_view>
 
 #include "sim/grain_grid.hpp"
-#include "sim/packing_input.hpp"
 
 namespace gs {
 
@@ -67,84 +64,6 @@ Packing random_packing(const Config& c, Rng& rng) {
       throw PackingError("random placement failed: grain " + std::to_string(k) + " found no free place after " +
                          std::to_string(kAttempts) + " attempts; lower packing.grains or enlarge the box");
   }
-  return p;
-}
-
-namespace {
-
-// The fields of a CSV line (its comment cut off): split at commas when it has one, else at
-// blanks; each trimmed. "0.1,,0.2" has an empty second field, "0.1,0.2," an empty third.
-std::vector<std::string> csv_fields(const std::string& line) {
-  std::vector<std::string> out;
-  if (line.find(',') == std::string::npos) {
-    std::istringstream is(line);
-    for (std::string w; is >> w;) out.push_back(w);
-    return out;
-  }
-  std::istringstream is(line);
-  for (std::string f; std::getline(is, f, ',');) {
-    const auto a = f.find_first_not_of(" \t"), b = f.find_last_not_of(" \t");
-    out.push_back(a == std::string::npos ? std::string() : f.substr(a, b - a + 1));
-  }
-  if (line.back() == ',') out.emplace_back();  // getline drops the empty last field
-  return out;
-}
-
-// A header names the columns: no field of it starts like a number or reads as one ("nan").
-bool is_header(const std::vector<std::string>& fields) {
-  return std::all_of(fields.begin(), fields.end(), [](const std::string& f) {
-    if (f.empty() || std::string_view("0123456789+-.").find(f[0]) != std::string_view::npos) return false;
-    char* end = nullptr;
-    std::strtod(f.c_str(), &end);
-    return !(end != f.c_str() && *end == '\0');
-  });
-}
-
-}  // namespace
-
-Packing read_csv_packing(const std::string& path, const Config& c) {
-  std::ifstream in(path);
-  if (!in) throw PackingError(path + ": cannot open packing file");
-  const double Rav = c.packing.mean_radius;
-  Packing p;
-  p.walls.width = c.packing.width * Rav;
-  p.walls.y_bottom = 0.0;
-  p.walls.y_top = c.packing.height * Rav;
-  PackingOrigin& o = p.origin;
-  o.file = path;
-  o.box = "the configured box: packing.width x packing.height Rav";
-  std::string line;
-  std::vector<double> xs, ys, rs;
-  bool first = true;
-  for (int lineno = 1; std::getline(in, line); ++lineno) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    line = line.substr(0, line.find('#'));
-    if (line.find_first_not_of(" \t") == std::string::npos) continue;
-    const std::string where = path + ":" + std::to_string(lineno) + ": ";
-    const std::vector<std::string> f = csv_fields(line);
-    const bool header = first && is_header(f);
-    first = false;
-    if (f.size() != 3)
-      throw PackingError(where + std::to_string(f.size()) + (header ? " column names" : " columns") +
-                         ", expected 3: x, y, r [m]");
-    if (header) continue;
-    xs.push_back(parse_field(f[0], 1, "x", where));
-    ys.push_back(parse_field(f[1], 2, "y", where));
-    rs.push_back(parse_field(f[2], 3, "r", where));
-    o.place.push_back(lineno);
-  }
-  if (in.bad()) throw PackingError(path + ": cannot read packing file");
-  if (xs.empty()) throw PackingError(path + ": no grains (expected lines of x, y, r [m])");
-  Grains& g = p.grains;
-  g.resize(xs.size());
-  for (std::size_t k = 0; k < xs.size(); ++k) {
-    g.id[k] = static_cast<std::int64_t>(k);
-    g.x[k] = xs[k];
-    g.y[k] = ys[k];
-    g.radius[k] = rs[k];
-    o.number.push_back(static_cast<std::int64_t>(k));
-  }
-  check_packing(p, c);
   return p;
 }
 

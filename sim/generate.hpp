@@ -31,7 +31,7 @@ class PackingError : public std::runtime_error {
 };
 
 // Where the grains of a packing read from a file stand in it, for the messages of the packing
-// check (sim/packing_input.hpp): "FILE:LINE: grain 3 ..." or "FILE:/state/grains row 3: ...".
+// check (app/packing_input.hpp): "FILE:LINE: grain 3 ..." or "FILE:/state/grains row 3: ...".
 struct PackingOrigin {
   std::string file;                   // packing.file; empty for a random packing
   bool rows = false;                  // false: `place` holds lines of a text file; true: rows of /state/grains
@@ -51,13 +51,6 @@ struct Packing {
 // uniformly random positions that overlap neither placed grains nor walls. Box: W = width Rav
 // periodic in x, walls at y = 0 and y = height Rav.
 Packing random_packing(const Config& c, Rng& rng);
-
-// A CSV of x, y, r [m] in the configured box (W = packing.width Rav periodic in x, walls at
-// y = 0 and packing.height Rav): exactly three columns, separated by commas or else by blanks,
-// each a whole number; an optional header line of three names as the first line; '#' starts a
-// comment. The packing is then checked as every packing from a file (check_packing,
-// sim/packing_input.hpp). Errors (PackingError, exit code 2) name the file and the line.
-Packing read_csv_packing(const std::string& path, const Config& c);
 
 // Rows in Z (Morton) order of square cells of side `cell` [m] (ties by id; ids unchanged):
 // the step loop's tiles of consecutive rows then cover compact patches, so most pairs have

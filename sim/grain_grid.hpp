@@ -1,7 +1,7 @@
 #pragma once
 // A uniform grid of grain centres over a box periodic in x and bounded in y, for the pair
 // look-ups of the random placement (sim/generate.cpp) and of the packing check
-// (sim/packing_input.cpp): with cells of side >= d, every centre within d of a point lies in
+// (app/packing_input.cpp): with cells of side >= d, every centre within d of a point lies in
 // the 3 x 3 cells around it, so a look-up costs O(1) and a packing O(N).
 #include <algorithm>
 #include <cstdint>

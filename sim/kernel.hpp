@@ -40,19 +40,17 @@ inline constexpr KernelVariant kKernelVariants[] = {KernelVariant::Baseline, Ker
 const char* kernel_variant();
 // "baseline", "avx2", "avx512".
 const char* kernel_variant_name(KernelVariant v);
+// Whether this build has variant v (the baseline only in clang, sanitizer and non-x86-64 builds).
+bool kernel_variant_built(KernelVariant v);
 // Empty if this build has variant v and this CPU runs it; else why not (one sentence).
 std::string kernel_variant_unavailable(KernelVariant v);
 // From now on the kernels run variant v (tests and benchmarks compare variants in one
 // process). Throws std::invalid_argument with kernel_variant_unavailable(v) if v cannot run.
 // Not while another thread runs kernels.
 void select_kernel_variant(KernelVariant v);
-// The CPU's model name (CPUID brand string; "unknown" off x86-64).
-std::string cpu_model();
 // The CPU's instruction-set extensions that decide the variants, as lscpu names them
 // (e.g. "sse4_2 avx avx2 fma bmi2 avx512f avx512dq avx512cd avx512bw avx512vl").
 std::string cpu_flags();
-// Two lines for --version: the variant and the variants built, the CPU model and its flags.
-std::string kernel_report();
 
 namespace detail {
 // The index of the running variant (KernelVariant), set at load time from GS_KERNEL_VARIANT

@@ -18,8 +18,6 @@ namespace gs {
 
 namespace {
 
-bool built(KernelVariant v) { return GS_KERNEL_MULTIVERSIONED || v == KernelVariant::Baseline; }
-
 // Whether the CPU (and the OS, for the AVX and AVX-512 register state) runs variant v: the
 // levels' definitions, as GCC's target_clones resolver tests them.
 bool cpu_runs(KernelVariant v) {
@@ -81,14 +79,16 @@ const char* kernel_variant_name(KernelVariant v) {
   return "?";
 }
 
+bool kernel_variant_built(KernelVariant v) { return GS_KERNEL_MULTIVERSIONED || v == KernelVariant::Baseline; }
+
 const char* kernel_variant() { return kernel_variant_name(static_cast<KernelVariant>(detail::kernel_index)); }
 
 std::string kernel_variant_unavailable(KernelVariant v) {
-  if (!built(v))
+  if (!kernel_variant_built(v))
     return std::string(kernel_variant_name(v)) + ": this build has the baseline kernels only (a clang, sanitizer or "
                                                   "non-x86-64 build)";
   if (!cpu_runs(v))
-    return std::string(kernel_variant_name(v)) + ": this CPU (" + cpu_model() + ") lacks " + level_of(v);
+    return std::string(kernel_variant_name(v)) + ": this CPU (flags: " + cpu_flags() + ") lacks " + level_of(v);
   return {};
 }
 
@@ -96,42 +96,6 @@ void select_kernel_variant(KernelVariant v) {
   const std::string why = kernel_variant_unavailable(v);
   if (!why.empty()) throw std::invalid_argument(why);
   detail::kernel_index = static_cast<int>(v);
-}
-
-std::string cpu_model() {
-  // The model name as /proc/cpuinfo and lscpu give it (a hypervisor may show another CPUID
-  // brand string to user space than it gave the kernel at boot), else CPUID's brand string.
-  std::string name;
-  if (std::FILE* f = std::fopen("/proc/cpuinfo", "r")) {
-    char line[512];
-    while (name.empty() && std::fgets(line, sizeof line, f))
-      if (std::strncmp(line, "model name", 10) == 0)
-        if (const char* colon = std::strchr(line, ':')) name = colon + 1;
-    std::fclose(f);
-  }
-#if defined(__x86_64__)
-  unsigned regs[12] = {};
-  unsigned top = 0, b = 0, c = 0, d = 0;
-  if (name.empty() && __get_cpuid(0x80000000u, &top, &b, &c, &d) != 0 && top >= 0x80000004u) {
-    for (unsigned k = 0; k < 3; ++k)
-      __get_cpuid(0x80000002u + k, &regs[4 * k], &regs[4 * k + 1], &regs[4 * k + 2], &regs[4 * k + 3]);
-    char brand[49] = {};
-    std::memcpy(brand, regs, 48);
-    name = brand;
-  }
-#endif
-  const auto first = name.find_first_not_of(" \t");
-  name = first == std::string::npos ? "unknown" : name.substr(first, name.find_last_not_of(" \t\n") - first + 1);
-#if defined(__x86_64__)
-  // Family and model as the kernel reports them (base family + extended family, etc.).
-  unsigned eax = 0;
-  if (__get_cpuid(1u, &eax, &b, &c, &d) != 0) {
-    const unsigned base = (eax >> 8) & 0xf, family = base == 0xf ? base + ((eax >> 20) & 0xff) : base;
-    const unsigned model = ((eax >> 4) & 0xf) | (base == 0x6 || base == 0xf ? ((eax >> 16) & 0xf) << 4 : 0u);
-    name += " (family " + std::to_string(family) + ", model " + std::to_string(model) + ")";
-  }
-#endif
-  return name;
 }
 
 std::string cpu_flags() {
@@ -157,17 +121,6 @@ std::string cpu_flags() {
 #else
   return "unknown";
 #endif
-}
-
-std::string kernel_report() {
-  std::string variants;
-  for (KernelVariant v : kKernelVariants) {
-    if (!built(v)) continue;
-    if (!variants.empty()) variants += ", ";
-    variants += kernel_variant_name(v);
-  }
-  return std::string("kernels: ") + kernel_variant() + " (built: " + variants + "; GS_KERNEL_VARIANT selects)\n" +
-         "cpu: " + cpu_model() + "; flags: " + cpu_flags();
 }
 
 }  // namespace gs

@@ -133,11 +133,7 @@ Model make_model(const Config& c, double smallest_radius) {
   m.mean_radius = c.packing.mean_radius;
   m.density = c.packing.density;
   m.skin = c.neighbors.skin * c.packing.mean_radius;
-  // dt: a fraction of the undamped contact duration of the two smallest grains,
-  // t_c = pi sqrt(m_eff / k_n) with m_eff = m_min / 2 (Hertz: the stiffness at the largest
-  // overlap a run accepts, config.hpp contact_time).
-  const double tc = contact_time(c, smallest_radius);
-  m.dt = c.time.step > 0.0 ? c.time.step : c.time.step_fraction * tc;
+  m.dt = time_step(c, smallest_radius);
   return m;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Immutable model parameters, resolved once from the configuration (config.hpp).
 #include "sim/config.hpp"
+#include "sim/material.hpp"
 
 namespace gs {
 

@@ -451,53 +451,43 @@ bool Protocol::limit_cycle_reached(ckpt::Event& e) const {
 void Protocol::capture_peak(const System& s) {
   const Grains& g = s.grains;
   const PairList& pl = s.pairs;
-  const Sample& p = record_.samples.back();
-  ckpt::Group top;
-  top.attributes = {{"cycle", st_.cycle}, {"step", s.step}, {"time", s.time}, {"eps_yy", p.eps_yy},
-                    {"sigma_xx", p.sigma_xx}, {"sigma_yy", p.sigma_yy}, {"sigma_xy", p.sigma_xy},
-                    {"mean_radius", cfg_.packing.mean_radius}, {"width", s.walls.width},
-                    {"y_bottom", s.walls.y_bottom}, {"y_top", s.walls.y_top}};
-  ckpt::Group grains;
-  grains.columns = {{"id", to_vector(g.id)}, {"x", to_vector(g.x)}, {"y", to_vector(g.y)}, {"radius", to_vector(g.radius)}};
-  std::vector<std::int64_t> ci, cj;
-  std::vector<double> fn, ft, ov, bx, by, nx, ny;
+  PeakState& peak = record_.peak.emplace();
+  peak.cycle = st_.cycle;
+  peak.step = s.step;
+  peak.time = s.time;
+  peak.sample = record_.samples.back();
+  peak.walls = s.walls;
+  peak.id = to_vector(g.id);
+  peak.x = to_vector(g.x);
+  peak.y = to_vector(g.y);
+  peak.radius = to_vector(g.radius);
+  PeakState::Contacts& c = peak.contacts;
   for (std::size_t q = 0; q < pl.size(); ++q) {
     if (pl.overlap[q] <= 0.0) continue;
     const PairNormal n = pair_normal(s, q);
-    ci.push_back(pl.i[q]);
-    cj.push_back(pl.j[q]);
-    fn.push_back(pl.fn[q]);
-    ft.push_back(pl.ft[q]);
-    ov.push_back(pl.overlap[q]);
-    bx.push_back(n.d * n.nx);
-    by.push_back(n.d * n.ny);
-    nx.push_back(n.nx);
-    ny.push_back(n.ny);
+    c.i.push_back(pl.i[q]);
+    c.j.push_back(pl.j[q]);
+    c.normal_force.push_back(pl.fn[q]);
+    c.tangential_force.push_back(pl.ft[q]);
+    c.overlap.push_back(pl.overlap[q]);
+    c.branch_x.push_back(n.d * n.nx);
+    c.branch_y.push_back(n.d * n.ny);
+    c.normal_x.push_back(n.nx);
+    c.normal_y.push_back(n.ny);
   }
-  ckpt::Group contacts;
-  contacts.columns = {{"i", ci}, {"j", cj}, {"normal_force", fn}, {"tangential_force", ft}, {"overlap", ov},
-                      {"branch_x", bx}, {"branch_y", by}, {"normal_x", nx}, {"normal_y", ny}};
-  std::vector<std::int64_t> wg, ww;
-  std::vector<double> wfn, wft, wov;
+  PeakState::WallContacts& w = peak.wall_contacts;
+  const auto touch = [&](std::size_t k, std::int64_t wall, double fn, double ft, double overlap) {
+    if (overlap <= 0.0) return;
+    w.grain.push_back(static_cast<std::int64_t>(k));
+    w.wall.push_back(wall);
+    w.normal_force.push_back(fn);
+    w.tangential_force.push_back(ft);
+    w.overlap.push_back(overlap);
+  };
   for (std::size_t k = 0; k < g.size(); ++k) {
-    if (s.wall.overlap_bottom[k] > 0.0) {
-      wg.push_back(static_cast<std::int64_t>(k));
-      ww.push_back(0);
-      wfn.push_back(s.wall.fn_bottom[k]);
-      wft.push_back(s.wall.ft_bottom[k]);
-      wov.push_back(s.wall.overlap_bottom[k]);
-    }
-    if (s.wall.overlap_top[k] > 0.0) {
-      wg.push_back(static_cast<std::int64_t>(k));
-      ww.push_back(1);
-      wfn.push_back(s.wall.fn_top[k]);
-      wft.push_back(s.wall.ft_top[k]);
-      wov.push_back(s.wall.overlap_top[k]);
-    }
+    touch(k, 0, s.wall.fn_bottom[k], s.wall.ft_bottom[k], s.wall.overlap_bottom[k]);
+    touch(k, 1, s.wall.fn_top[k], s.wall.ft_top[k], s.wall.overlap_top[k]);
   }
-  ckpt::Group walls;
-  walls.columns = {{"grain", wg}, {"wall", ww}, {"normal_force", wfn}, {"tangential_force", wft}, {"overlap", wov}};
-  record_.peak = {{"peak", top}, {"peak/grains", grains}, {"peak/contacts", contacts}, {"peak/wall_contacts", walls}};
 }
 
 }  // namespace gs

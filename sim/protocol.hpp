@@ -7,15 +7,13 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
-#include <map>
 #include <memory>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
-#include "checkpoints/checkpoint.hpp"
-#include "checkpoints/journal.hpp"
+#include "checkpoints/event.hpp"
 #include "sim/config.hpp"
 #include "sim/integrator.hpp"
 #include "sim/system.hpp"
@@ -64,10 +62,33 @@ struct ProtocolState {
   std::string finish_reason;       // "limit_cycle" or "max_cycles" once finished
 };
 
+// The packing at a cycle's peak strain, eps_yy^max (the /peak groups of its checkpoint, which
+// app/snapshot.cpp writes): the grains, the touching pairs with their forces and branch
+// vectors, and the grains touching a wall. Rows as in the System.
+struct PeakState {
+  std::int64_t cycle = 0, step = 0;
+  double time = 0;
+  Sample sample;  // the sample taken at the peak
+  Walls walls;
+  std::vector<std::int64_t> id;
+  std::vector<double> x, y, radius;  // [m]
+  struct Contacts {                  // pairs with overlap > 0
+    std::vector<std::int64_t> i, j;  // rows of the grains
+    std::vector<double> normal_force, tangential_force;  // [N/m]
+    std::vector<double> overlap, branch_x, branch_y;     // [m]; branch vector i -> j
+    std::vector<double> normal_x, normal_y;              // unit normal i -> j
+  } contacts;
+  struct WallContacts {
+    std::vector<std::int64_t> grain, wall;               // row; 0 bottom, 1 top
+    std::vector<double> normal_force, tangential_force;  // [N/m]
+    std::vector<double> overlap;                         // [m]
+  } wall_contacts;
+};
+
 // What one cycle leaves for its checkpoint beyond the state.
 struct CycleRecord {
   std::vector<Sample> samples;
-  std::map<std::string, ckpt::Group> peak;   // "peak", "peak/grains", "peak/contacts", ...
+  std::optional<PeakState> peak;  // once the cycle has passed its peak
 };
 
 struct Progress {

@@ -3,7 +3,7 @@
 # rows) is MPI-free and tested without it; only the binary links MPI. It links the analysis
 # library too: the process that finishes a run analyses it into its row of the results table.
 add_library(gs_sweep STATIC design.cpp execute.cpp progress.cpp results.cpp)
-target_link_libraries(gs_sweep PUBLIC gs_engine gs_analysis tomlplusplus::tomlplusplus PkgConfig::XXHASH)
+target_link_libraries(gs_sweep PUBLIC gs_app gs_analysis tomlplusplus::tomlplusplus PkgConfig::XXHASH)
 
 add_executable(granular-sweep main.cpp)
 target_link_libraries(granular-sweep PRIVATE gs_sweep CLI11::CLI11)

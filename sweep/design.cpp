@@ -15,7 +15,7 @@
 #include <toml++/toml.h>
 
 #include "checkpoints/json.hpp"
-#include "sim/snapshot.hpp"
+#include "app/snapshot.hpp"
 #include "sweep/results.hpp"
 
 namespace fs = std::filesystem;

@@ -9,7 +9,7 @@
 #include "checkpoints/journal.hpp"
 #include "checkpoints/run_directory.hpp"
 #include "sim/generate.hpp"
-#include "sim/runner.hpp"
+#include "app/runner.hpp"
 #include "sweep/progress.hpp"
 #include "sweep/results.hpp"
 

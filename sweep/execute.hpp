@@ -1,5 +1,5 @@
 #pragma once
-// Running the points of a design: each in-process through the runner API (sim/runner.hpp),
+// Running the points of a design: each in-process through the runner API (app/runner.hpp),
 // which starts a run or resumes it from its newest valid checkpoint, then analysed into a row
 // of the results table (sweep/results.hpp). What a point's directory holds is read from its
 // journal and the table, so a rerun skips finished runs and resumes partial ones.

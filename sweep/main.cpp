@@ -22,7 +22,7 @@
 #include "checkpoints/checkpoint.hpp"
 #include "gs/version.hpp"
 #include "sim/generate.hpp"
-#include "sim/runner.hpp"
+#include "app/runner.hpp"
 #include "sweep/execute.hpp"
 #include "sweep/progress.hpp"
 #include "sweep/results.hpp"

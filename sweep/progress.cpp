@@ -1,6 +1,6 @@
 #include "sweep/progress.hpp"
 
-#include "sim/runner.hpp"
+#include "app/runner.hpp"
 #include "sweep/results.hpp"
 
 #include <cmath>

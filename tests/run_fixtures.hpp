@@ -8,7 +8,7 @@
 
 #include "checkpoints/checkpoint.hpp"
 #include "sim/config.hpp"
-#include "sim/runner.hpp"
+#include "app/runner.hpp"
 
 namespace gs::test {
 

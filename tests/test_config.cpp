@@ -1,6 +1,8 @@
 // The configuration: one parameter table drives parsing, validation, run.toml, JSON and the
 // reference page; these tests hold each of them to it.
+#include "app/config_file.hpp"
 #include "sim/config.hpp"
+#include "sim/material.hpp"
 
 #include <gtest/gtest.h>
 #include <rapidjson/document.h>

@@ -9,8 +9,9 @@
 #include "checkpoints/checkpoint.hpp"
 #include "run_fixtures.hpp"
 #include "sim/generate.hpp"
-#include "sim/runner.hpp"
-#include "sim/snapshot.hpp"
+#include "app/packing_input.hpp"
+#include "app/runner.hpp"
+#include "app/snapshot.hpp"
 
 namespace fs = std::filesystem;
 using namespace gs;

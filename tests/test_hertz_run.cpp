@@ -8,7 +8,7 @@
 
 #include "run_fixtures.hpp"
 #include "sim/parallel.hpp"
-#include "sim/runner.hpp"
+#include "app/runner.hpp"
 
 namespace fs = std::filesystem;
 

@@ -18,9 +18,9 @@
 #include <vector>
 
 #include "sim/integrator.hpp"
-#include "sim/integrator_compare.hpp"
+#include "app/integrator_compare.hpp"
 #include "sim/protocol.hpp"
-#include "sim/runner.hpp"
+#include "app/runner.hpp"
 #include "tests/physics_fixtures.hpp"
 #include "tests/run_fixtures.hpp"
 

@@ -17,6 +17,7 @@
 #include <map>
 #include <string>
 
+#include "app/host.hpp"
 #include "sim/kernel.hpp"
 #include "sim/parallel.hpp"
 #include "sim/system.hpp"

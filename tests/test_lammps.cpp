@@ -1,4 +1,4 @@
-// Packings moved to and from LAMMPS (sim/lammps.hpp, docs/LAMMPS.md): the exported data file
+// Packings moved to and from LAMMPS (app/lammps.hpp, docs/LAMMPS.md): the exported data file
 // parses back to the same grains, the script carries this project's model in LAMMPS's units,
 // and a bad data file is refused naming the file and the line.
 #include <gtest/gtest.h>
@@ -12,9 +12,9 @@
 
 #include "run_fixtures.hpp"
 #include "sim/generate.hpp"
-#include "sim/lammps.hpp"
+#include "app/lammps.hpp"
 #include "sim/model.hpp"
-#include "sim/runner.hpp"
+#include "app/runner.hpp"
 
 namespace fs = std::filesystem;
 using namespace gs;

@@ -1,4 +1,4 @@
-// Packings from files are checked as strictly as configurations (sim/packing_input.hpp): every
+// Packings from files are checked as strictly as configurations (app/packing_input.hpp): every
 // number whole, exactly the expected columns, finite values, x wrapped into [0, W), grains
 // inside the walls, radii of the configuration, no coincident grains and no overlap above
 // packing.max_initial_overlap, the same for a CSV, a LAMMPS data file and a checkpoint; a
@@ -20,10 +20,10 @@
 #include "run_fixtures.hpp"
 #include "shell_fixture.hpp"
 #include "sim/generate.hpp"
-#include "sim/lammps.hpp"
-#include "sim/packing_input.hpp"
-#include "sim/runner.hpp"
-#include "sim/snapshot.hpp"
+#include "app/lammps.hpp"
+#include "app/packing_input.hpp"
+#include "app/runner.hpp"
+#include "app/snapshot.hpp"
 
 namespace fs = std::filesystem;
 using namespace gs;

@@ -11,7 +11,7 @@
 #include "checkpoints/journal.hpp"
 #include "run_fixtures.hpp"
 #include "sim/protocol.hpp"
-#include "sim/runner.hpp"
+#include "app/runner.hpp"
 
 namespace fs = std::filesystem;
 using namespace gs;

@@ -10,7 +10,7 @@
 
 #include "checkpoints/journal.hpp"
 #include "run_fixtures.hpp"
-#include "sim/runner.hpp"
+#include "app/runner.hpp"
 
 namespace fs = std::filesystem;
 using namespace gs;
@@ -136,7 +136,7 @@ TEST_F(Recovery, JournalWithACutLastLineStillResumes) {
 }
 
 // A checkpoint that is not the run's last is written by a second thread while the run goes
-// on (sim/runner.cpp). Its failure must still end the run with exit 1 before the journal
+// on (app/runner.cpp). Its failure must still end the run with exit 1 before the journal
 // takes any later event (the next cycle's peak), and the run must resume from the checkpoint
 // before it to the same end.
 TEST_F(Recovery, AFailedBackgroundWriteEndsTheRunBeforeAnyLaterEvent) {

@@ -10,8 +10,9 @@
 #include "run_fixtures.hpp"
 #include "sim/parallel.hpp"
 #include "sim/protocol.hpp"
+#include "app/host.hpp"
 #include "sim/kernel.hpp"
-#include "sim/runner.hpp"
+#include "app/runner.hpp"
 
 namespace fs = std::filesystem;
 using namespace gs;

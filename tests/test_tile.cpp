@@ -14,9 +14,9 @@
 
 #include "sim/measure.hpp"
 #include "sim/parallel.hpp"
-#include "sim/runner.hpp"
-#include "sim/snapshot.hpp"
-#include "sim/tile.hpp"
+#include "app/runner.hpp"
+#include "app/snapshot.hpp"
+#include "app/tile.hpp"
 #include "tests/physics_fixtures.hpp"
 #include "tests/run_fixtures.hpp"
 

@@ -24,7 +24,7 @@
 #include "checkpoints/run_directory.hpp"
 #include "checkpoints/schema.hpp"
 #include "sim/config.hpp"
-#include "sim/snapshot.hpp"
+#include "app/snapshot.hpp"
 #include "tests/shell_fixture.hpp"
 
 namespace fs = std::filesystem;

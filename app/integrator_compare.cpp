@@ -1,5 +1,5 @@
 // compare-integrators: one state, five integrations, deviations against the reference.
-#include "sim/integrator_compare.hpp"
+#include "app/integrator_compare.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -10,13 +10,14 @@
 #include <sstream>
 #include <utility>
 
+#include "app/config_file.hpp"
 #include "checkpoints/checkpoint.hpp"
 #include "checkpoints/json.hpp"
 #include "sim/generate.hpp"
 #include "sim/measure.hpp"
-#include "sim/packing_input.hpp"
+#include "app/packing_input.hpp"
 #include "sim/protocol.hpp"
-#include "sim/snapshot.hpp"
+#include "app/snapshot.hpp"
 
 namespace gs {
 

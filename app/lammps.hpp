@@ -50,7 +50,7 @@ std::string export_lammps(const std::string& checkpoint, const std::string& dir,
 // line has 7 or 10 columns, each a whole number, and z = 0 (2D). Rows are sorted by atom ID;
 // velocities, image flags and the density column are ignored (masses follow packing.density).
 // The packing is then checked as every packing from a file (check_packing,
-// sim/packing_input.hpp: radii, walls, overlaps named by atom ID and line). Errors name the
+// app/packing_input.hpp: radii, walls, overlaps named by atom ID and line). Errors name the
 // file and the line (PackingError, exit code 2).
 Packing read_lammps_packing(const std::string& path, const Config& c);
 // Whether packing.file names a LAMMPS data file (extension .data or .lmp).

@@ -1,4 +1,4 @@
-#include "sim/snapshot.hpp"
+#include "app/snapshot.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -12,7 +12,7 @@
 #include "gs/version.hpp"
 #include "sim/generate.hpp"
 #include "sim/measure.hpp"
-#include "sim/packing_input.hpp"
+#include "app/packing_input.hpp"
 
 namespace gs {
 
@@ -94,6 +94,31 @@ ckpt::Group samples_group(const std::vector<Sample>& smp) {
   return g;
 }
 
+// The /peak groups of a cycle's checkpoint (docs/CHECKPOINT.md).
+void add_peak_groups(ckpt::Checkpoint& c, const PeakState& p, double mean_radius) {
+  ckpt::Group top;
+  top.attributes = {{"cycle", p.cycle}, {"step", p.step}, {"time", p.time}, {"eps_yy", p.sample.eps_yy},
+                    {"sigma_xx", p.sample.sigma_xx}, {"sigma_yy", p.sample.sigma_yy}, {"sigma_xy", p.sample.sigma_xy},
+                    {"mean_radius", mean_radius}, {"width", p.walls.width},
+                    {"y_bottom", p.walls.y_bottom}, {"y_top", p.walls.y_top}};
+  ckpt::Group grains;
+  grains.columns = {{"id", p.id}, {"x", p.x}, {"y", p.y}, {"radius", p.radius}};
+  const PeakState::Contacts& pc = p.contacts;
+  ckpt::Group contacts;
+  contacts.columns = {{"i", pc.i}, {"j", pc.j}, {"normal_force", pc.normal_force},
+                      {"tangential_force", pc.tangential_force}, {"overlap", pc.overlap},
+                      {"branch_x", pc.branch_x}, {"branch_y", pc.branch_y}, {"normal_x", pc.normal_x},
+                      {"normal_y", pc.normal_y}};
+  const PeakState::WallContacts& pw = p.wall_contacts;
+  ckpt::Group walls;
+  walls.columns = {{"grain", pw.grain}, {"wall", pw.wall}, {"normal_force", pw.normal_force},
+                   {"tangential_force", pw.tangential_force}, {"overlap", pw.overlap}};
+  c.groups["peak"] = std::move(top);
+  c.groups["peak/grains"] = std::move(grains);
+  c.groups["peak/contacts"] = std::move(contacts);
+  c.groups["peak/wall_contacts"] = std::move(walls);
+}
+
 }  // namespace
 
 ckpt::Checkpoint make_checkpoint(const System& s, const ProtocolState& p, const CycleRecord& rec,
@@ -142,7 +167,7 @@ ckpt::Checkpoint make_checkpoint(const System& s, const ProtocolState& p, const 
                    {"cycle_residual_porosity", p.cycle_residual_porosity}};
   c.groups = {{"state/grains", grains}, {"state/contacts", contacts}, {"state/walls", walls},
               {"state/protocol", proto}, {"samples", samples_group(rec.samples)}};
-  for (const auto& [name, group] : rec.peak) c.groups[name] = group;
+  if (rec.peak) add_peak_groups(c, *rec.peak, s.model.mean_radius);
   ckpt::label_units(c);  // every column and float64 attribute with its unit (checkpoints/schema.cpp)
   return c;
 }

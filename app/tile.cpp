@@ -1,4 +1,4 @@
-#include "sim/tile.hpp"
+#include "app/tile.hpp"
 
 #include <algorithm>
 #include <numeric>
@@ -7,7 +7,7 @@
 #include <variant>
 
 #include "sim/config.hpp"
-#include "sim/snapshot.hpp"
+#include "app/snapshot.hpp"
 
 namespace gs {
 

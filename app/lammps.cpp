@@ -1,6 +1,6 @@
 // LAMMPS data files and input scripts (docs/LAMMPS.md). The export writes this project's
 // model in LAMMPS's terms; what cannot map exactly is said in the script's comments.
-#include "sim/lammps.hpp"
+#include "app/lammps.hpp"
 
 #include "checkpoints/persist.hpp"
 
@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "checkpoints/checkpoint.hpp"
-#include "sim/packing_input.hpp"
-#include "sim/runner.hpp"
-#include "sim/snapshot.hpp"
+#include "app/packing_input.hpp"
+#include "app/runner.hpp"
+#include "app/snapshot.hpp"
 
 namespace gs {
 

@@ -1,4 +1,4 @@
-#include "sim/runner.hpp"
+#include "app/runner.hpp"
 
 #include <time.h>
 #include <unistd.h>
@@ -23,11 +23,12 @@
 #include "checkpoints/run_directory.hpp"
 #include "gs/version.hpp"
 #include "sim/generate.hpp"
+#include "app/host.hpp"
 #include "sim/kernel.hpp"
 #include "sim/measure.hpp"
-#include "sim/packing_input.hpp"
+#include "app/packing_input.hpp"
 #include "sim/protocol.hpp"
-#include "sim/snapshot.hpp"
+#include "app/snapshot.hpp"
 
 namespace fs = std::filesystem;
 

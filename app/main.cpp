@@ -11,18 +11,20 @@
 #include <iostream>
 #include <sstream>
 
+#include "app/config_file.hpp"
 #include "checkpoints/checkpoint.hpp"
 #include "checkpoints/journal.hpp"
 #include "checkpoints/run_directory.hpp"
 #include "gs/version.hpp"
 #include "sim/config.hpp"
 #include "sim/generate.hpp"
-#include "sim/integrator_compare.hpp"
+#include "app/integrator_compare.hpp"
+#include "app/host.hpp"
 #include "sim/kernel.hpp"
-#include "sim/lammps.hpp"
-#include "sim/packing_input.hpp"
-#include "sim/runner.hpp"
-#include "sim/tile.hpp"
+#include "app/lammps.hpp"
+#include "app/packing_input.hpp"
+#include "app/runner.hpp"
+#include "app/tile.hpp"
 
 namespace fs = std::filesystem;
 

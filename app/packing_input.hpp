@@ -1,8 +1,8 @@
 #pragma once
 // Packings from files (packing.file): the one check that every packing passes whatever its
 // format, the whole-number parsing of the text formats, and the reading by format. Each
-// reader (CSV: sim/generate.hpp, LAMMPS data file: sim/lammps.hpp, checkpoint:
-// sim/snapshot.hpp) only parses, strictly, and records where each grain stands in its file;
+// reader (CSV: below, LAMMPS data file: app/lammps.hpp, checkpoint:
+// app/snapshot.hpp) only parses, strictly, and records where each grain stands in its file;
 // check_packing then applies the same rules to all three.
 #include <string>
 
@@ -37,5 +37,12 @@ double parse_field(const std::string& text, int column, const char* name, const 
 // from and what `granular-sim check CONFIG` checks. A missing file is a PackingError naming
 // packing.file; a file that is not a checkpoint, a ckpt::CheckpointError.
 Packing read_packing_file(const Config& c);
+
+// A CSV of x, y, r [m] in the configured box (W = packing.width Rav periodic in x, walls at
+// y = 0 and packing.height Rav): exactly three columns, separated by commas or else by blanks,
+// each a whole number; an optional header line of three names as the first line; '#' starts a
+// comment. The packing is then checked as every packing from a file (check_packing
+// above). Errors (PackingError, exit code 2) name the file and the line.
+Packing read_csv_packing(const std::string& path, const Config& c);
 
 }  // namespace gs
