@@ -14,10 +14,14 @@
 #include "checkpoints/checkpoint.hpp"
 #include "checkpoints/json.hpp"
 #include "sim/generate.hpp"
+#include "sim/make_integrator.hpp"
 #include "sim/measure.hpp"
+#include "app/packing_file.hpp"
 #include "app/packing_input.hpp"
 #include "sim/protocol.hpp"
 #include "app/snapshot.hpp"
+#include "sim/verlet.hpp"
+#include "sim/forces.hpp"
 
 namespace gs {
 

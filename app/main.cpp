@@ -22,6 +22,7 @@
 #include "app/host.hpp"
 #include "sim/kernel.hpp"
 #include "app/lammps.hpp"
+#include "app/packing_file.hpp"
 #include "app/packing_input.hpp"
 #include "app/runner.hpp"
 #include "app/tile.hpp"

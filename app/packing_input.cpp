@@ -6,15 +6,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string_view>
 
-#include "checkpoints/checkpoint.hpp"
 #include "sim/grain_grid.hpp"
-#include "app/lammps.hpp"
-#include "app/snapshot.hpp"
 
 namespace gs {
 
@@ -306,18 +302,6 @@ Packing read_csv_packing(const std::string& path, const Config& c) {
   }
   check_packing(p, c);
   return p;
-}
-
-Packing read_packing_file(const Config& c) {
-  namespace fs = std::filesystem;
-  const std::string& file = c.packing.file;
-  std::error_code ec;
-  if (!fs::exists(file, ec))
-    throw PackingError(file + ": no such file (packing.file = \"" + file +
-                       "\"; a relative path is taken from the working directory)");
-  if (fs::path(file).extension() == ".h5") return packing_from_checkpoint(ckpt::read(file), file, c);
-  if (is_lammps_data_file(file)) return read_lammps_packing(file, c);
-  return read_csv_packing(file, c);
 }
 
 }  // namespace gs

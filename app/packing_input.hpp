@@ -1,9 +1,9 @@
 #pragma once
 // Packings from files (packing.file): the one check that every packing passes whatever its
-// format, the whole-number parsing of the text formats, and the reading by format. Each
-// reader (CSV: below, LAMMPS data file: app/lammps.hpp, checkpoint:
-// app/snapshot.hpp) only parses, strictly, and records where each grain stands in its file;
-// check_packing then applies the same rules to all three.
+// format, the whole-number parsing of the text formats, and the CSV reader. Each reader (CSV:
+// below, LAMMPS data file: app/lammps.hpp, checkpoint: app/snapshot.hpp) only parses,
+// strictly, and records where each grain stands in its file; check_packing then applies the
+// same rules to all three. read_packing_file (app/packing_file.hpp) picks the reader.
 #include <string>
 
 #include "sim/config.hpp"
@@ -31,12 +31,6 @@ void check_packing(Packing& p, const Config& c);
 // "nan", "inf" or 1e999 are not finite. The message starts with `where` ("FILE:LINE: ") and
 // names the column (from 1) and what it holds: "column 2 (y): '0.02abc' is not a number".
 double parse_field(const std::string& text, int column, const char* name, const std::string& where);
-
-// The packing that packing.file names, read by its extension (a checkpoint *.h5: its /state;
-// a LAMMPS data file *.data or *.lmp; else a CSV of x, y, r) and checked: what a run starts
-// from and what `granular-sim check CONFIG` checks. A missing file is a PackingError naming
-// packing.file; a file that is not a checkpoint, a ckpt::CheckpointError.
-Packing read_packing_file(const Config& c);
 
 // A CSV of x, y, r [m] in the configured box (W = packing.width Rav periodic in x, walls at
 // y = 0 and packing.height Rav): exactly three columns, separated by commas or else by blanks,

@@ -26,9 +26,12 @@
 #include "app/host.hpp"
 #include "sim/kernel.hpp"
 #include "sim/measure.hpp"
+#include "app/packing_file.hpp"
 #include "app/packing_input.hpp"
 #include "sim/protocol.hpp"
 #include "app/snapshot.hpp"
+#include "sim/verlet.hpp"
+#include "sim/neighbors.hpp"
 
 namespace fs = std::filesystem;
 

@@ -13,6 +13,7 @@
 #include "sim/generate.hpp"
 #include "sim/measure.hpp"
 #include "app/packing_input.hpp"
+#include "sim/neighbors.hpp"
 
 namespace gs {
 

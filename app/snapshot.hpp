@@ -34,7 +34,7 @@ Restored restore(ckpt::Checkpoint&& c, const Config& cfg, const std::string& fil
 // /state/grains/id, x, y and radius of one length (else ckpt::CheckpointError naming the
 // dataset) and /state/walls' width, y_bottom and y_top, each grain's row recorded for the
 // messages. Only parsed: the three-argument form also checks it against the configuration
-// (check_packing, app/packing_input.hpp), as read_packing_file does.
+// (check_packing, app/packing_input.hpp), as read_packing_file (app/packing_file.hpp) does.
 struct Packing;
 Packing packing_from_checkpoint(const ckpt::Checkpoint& c, const std::string& file);
 Packing packing_from_checkpoint(const ckpt::Checkpoint& c, const std::string& file, const Config& cfg);

@@ -8,6 +8,7 @@
 
 #include "sim/config.hpp"
 #include "app/snapshot.hpp"
+#include "sim/neighbors.hpp"
 
 namespace gs {
 

@@ -13,6 +13,7 @@
 #include "sim/protocol.hpp"
 #include "app/snapshot.hpp"
 #include "app/tile.hpp"
+#include "sim/verlet.hpp"
 
 namespace gs::bench {
 

@@ -19,6 +19,9 @@
 #include "benchmarks/bench_common.hpp"
 #include "app/host.hpp"
 #include "sim/kernel.hpp"
+#include "sim/verlet.hpp"
+#include "sim/neighbors.hpp"
+#include "sim/forces.hpp"
 
 namespace {
 

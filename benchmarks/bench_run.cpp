@@ -33,6 +33,8 @@
 #include "sim/measure.hpp"
 #include "app/snapshot.hpp"
 #include "sim/system.hpp"
+#include "sim/verlet.hpp"
+#include "sim/neighbors.hpp"
 
 namespace {
 

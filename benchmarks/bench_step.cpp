@@ -20,6 +20,7 @@
 #include "app/host.hpp"
 #include "sim/kernel.hpp"
 #include "sim/measure.hpp"
+#include "sim/verlet.hpp"
 
 namespace {
 

@@ -12,8 +12,8 @@ endif()
 # transitions as events (checkpoints/event.hpp, a header-only value type) and leaves every
 # file to the application (app/). tests/test_architecture.py checks both.
 add_library(gs_engine STATIC
-  column.cpp system.cpp kicks.cpp kernel_variant.cpp neighbors.cpp forces.cpp model.cpp measure.cpp generate.cpp
-  protocol.cpp stationarity.cpp integrator.cpp)
+  column.cpp system.cpp verlet.cpp kicks.cpp kernel_variant.cpp neighbors.cpp forces.cpp model.cpp measure.cpp generate.cpp
+  protocol.cpp stationarity.cpp integrator.cpp make_integrator.cpp)
 target_link_libraries(gs_engine PUBLIC gs_config Eigen3::Eigen)
 # The step loop's kernels: std::sqrt without errno (the result is the same correctly rounded
 # value; errno is never read) so that the pair loop vectorises (docs/PERFORMANCE.md). The
@@ -21,7 +21,7 @@ target_link_libraries(gs_engine PUBLIC gs_config Eigen3::Eigen)
 # flags): GCC may then evaluate both arms of a select, which is what lets the loops with
 # selects vectorise without AVX-512's masks, i.e. in the avx2 and baseline variants. Neither
 # flag changes a value (docs/DETERMINISM.md).
-set_source_files_properties(system.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+set_source_files_properties(system.cpp verlet.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 set_source_files_properties(forces.cpp kicks.cpp measure.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 if(GS_WITH_SUNDIALS)
   # The validation integrators (ARKODE ERKStep, CVODE Adams); optional, see docs/INTEGRATORS.md.

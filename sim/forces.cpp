@@ -18,6 +18,8 @@
 // The contact law is a template parameter (contact_law.hpp or hertz_mindlin.hpp), dispatched
 // once per call: the linear law has the vectorised pair kernel, Hertz-Mindlin a scalar one with
 // the same outputs. The ODE integrators take the linear law only.
+#include "sim/forces.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -30,6 +32,7 @@
 #include "sim/hertz_mindlin.hpp"
 #include "sim/kernel.hpp"
 #include "sim/kicks.hpp"
+#include "sim/neighbors.hpp"
 #include "sim/parallel.hpp"
 #include "sim/system.hpp"
 
@@ -125,14 +128,8 @@ template <bool kStoreForces>
     const std::size_t p = p0 + q;
     const std::int32_t a = I[p], b = J[p];
     const PairNormal n = unit_normal(periodic_dx(X[a] - X[b], W), Y[a] - Y[b]);
-    const double d = n.d, nx = n.nx, ny = n.ny;  // from j to i; t = (-ny, nx)
-    // Relative velocity of the contact points: v_i - v_j - (r_i w_i + r_j w_j) t.
-    const double spin = RW[a] + RW[b];  // r_a w_a + r_b w_b
-    const double rvx = VX[a] - VX[b] - spin * -ny;
-    const double rvy = VY[a] - VY[b] - spin * nx;
-    const double ov = RSUM[p] - d;
-    const double vn = rvx * nx + rvy * ny;
-    const double vt = rvx * -ny + rvy * nx;
+    const ContactKinematics kin = pair_kinematics(n, RSUM[p], VX[a] - VX[b], VY[a] - VY[b], RW[a] + RW[b]);
+    const double ov = kin.overlap, vn = kin.vn, vt = kin.vt;
     const double cr = CRIT[p];
     const double gn = gn0 + cr, gt = gt0 + tfrac * cr;
     // linear_spring_dashpot: s += vt dt; fn = max(0, kn xi - gn vn); ft* = -kt s - gt vt;
@@ -155,9 +152,8 @@ template <bool kStoreForces>
       FN[p] = fn;
       FT[p] = ft;
     }
-    // pair_fx / pair_fy (system.hpp): the same expressions.
-    bfx[q] = fn * nx + ft * -ny;
-    bfy[q] = fn * ny + ft * nx;
+    bfx[q] = pair_fx(fn, ft, n);
+    bfy[q] = pair_fy(fn, ft, n);
     bft[q] = ft;
   }
 }
@@ -178,7 +174,7 @@ void pair_chunk_hertz(System& s, const HertzMindlinLaw& law, std::size_t p0, std
     const std::size_t q = p - p0;
     const std::int32_t a = pl.i[p], b = pl.j[p];
     const PairNormal n = pair_normal(s, p);
-    const double d = n.d, nx = n.nx, ny = n.ny;  // from j to i
+    const double d = n.d;  // n from j to i
     const double rsum = g.radius[a] + g.radius[b];
     if (!(d < rsum)) {
       pl.spring[p] = 0.0;
@@ -187,19 +183,16 @@ void pair_chunk_hertz(System& s, const HertzMindlinLaw& law, std::size_t p0, std
       bfx[q] = bfy[q] = bft[q] = 0.0;
       continue;
     }
-    const double tx = -ny, ty = nx;
     const double spin = g.radius[a] * g.omega[a] + g.radius[b] * g.omega[b];
-    const double rvx = g.vx[a] - g.vx[b] - spin * tx;
-    const double rvy = g.vy[a] - g.vy[b] - spin * ty;
-    const ContactKinematics k{rsum - d, rvx * nx + rvy * ny, rvx * tx + rvy * ty};
+    const ContactKinematics k = pair_kinematics(n, rsum, g.vx[a] - g.vx[b], g.vy[a] - g.vy[b], spin);
     const double ma = g.mass[a], mb = g.mass[b];
     const ContactBodies bodies{g.radius[a] * g.radius[b] / rsum, ma * mb / (ma + mb), pl.overlap[p]};
     const ContactForce f = hertz_mindlin_step(k, law, bodies, s.model.dt, pl.spring[p]);
     pl.fn[p] = f.fn;
     pl.ft[p] = f.ft;
     pl.overlap[p] = k.overlap;
-    bfx[q] = f.fn * nx + f.ft * tx;
-    bfy[q] = f.fn * ny + f.ft * ty;
+    bfx[q] = pair_fx(f.fn, f.ft, n);
+    bfy[q] = pair_fy(f.fn, f.ft, n);
     bft[q] = f.ft;
   }
 }
@@ -339,13 +332,11 @@ unsigned tile_finish(System& s, const Law& law, std::size_t t, Finish finish) {
     g.torque[k] += bot.torque + top.torque;
   }
   if (md.background > 0.0) {
-    // Drag towards the affine field of the walls' motion: v_aff = (0, vb + (y-yb)/H (vt-vb)).
-    const double H = s.walls.gap();
     for (std::size_t k = k0; k < k1; ++k) {
-      const double vaff = vb + (g.y[k] - yb) / H * (vt - vb);
-      g.fx[k] -= md.background * g.mass[k] * g.vx[k];
-      g.fy[k] -= md.background * g.mass[k] * (g.vy[k] - vaff);
-      g.torque[k] -= md.background * g.inertia[k] * g.omega[k];
+      const Drag drag = background_drag(md.background, s.walls, g.mass[k], g.inertia[k], g.y[k], g.vx[k], g.vy[k], g.omega[k]);
+      g.fx[k] -= drag.fx;
+      g.fy[k] -= drag.fy;
+      g.torque[k] -= drag.torque;
     }
   }
   if (finish == Finish::HalfKick)
@@ -364,7 +355,7 @@ inline void pair_force_held(System& s, std::size_t p, const LinearLaw& law, Spri
   PairList& pl = s.pairs;
   const std::int32_t a = pl.i[p], b = pl.j[p];
   const PairNormal n = pair_normal(s, p);
-  const double d = n.d, nx = n.nx, ny = n.ny;  // from j to i
+  const double d = n.d;  // n from j to i
   const double rsum = g.radius[a] + g.radius[b];
   if (!(d < rsum)) {  // apart: no force, history erased
     pl.spring[p] = 0.0;
@@ -374,12 +365,8 @@ inline void pair_force_held(System& s, std::size_t p, const LinearLaw& law, Spri
     r->pair_mode[p] = static_cast<std::uint8_t>(SpringMode::Stick);
     return;
   }
-  const double tx = -ny, ty = nx;
-  // Relative velocity of the contact points: v_i - v_j - (r_i w_i + r_j w_j) t.
   const double spin = g.radius[a] * g.omega[a] + g.radius[b] * g.omega[b];
-  const double rvx = g.vx[a] - g.vx[b] - spin * tx;
-  const double rvy = g.vy[a] - g.vy[b] - spin * ty;
-  const ContactKinematics k{rsum - d, rvx * nx + rvy * ny, rvx * tx + rvy * ty};
+  const ContactKinematics k = pair_kinematics(n, rsum, g.vx[a] - g.vx[b], g.vy[a] - g.vy[b], spin);
   const PairDashpots dash{pair_gamma_n(s.model, pl, p), pair_gamma_t(s.model, pl, p)};
   const ContactForce f = contact_force(k, law, dash, pl.spring[p]);
   r->pair[p] = k.vt;  // Track pairs: replaced in phase 3
@@ -424,7 +411,6 @@ void forces_held(System& s, SpringRates* rates) {
 
   const double yb = s.walls.y_bottom, yt = s.walls.y_top;
   const double vb = s.walls.v_bottom, vt = s.walls.v_top;
-  const double H = s.walls.gap();
   parallel_for(n, [&](std::size_t k) {
     const WallResult bot = wall_force<Springs::Held>(s, k, g.y[k] - yb, vb, +1.0, g.wall_spring_bottom[k],
                                                      wc.overlap_bottom[k], law);
@@ -440,11 +426,10 @@ void forces_held(System& s, SpringRates* rates) {
     double fy = g.fy[k] + (bot.fy + top.fy);
     double tq = g.torque[k] + (bot.torque + top.torque);
     if (md.background > 0.0) {
-      // Drag towards the affine field of the walls' motion: v_aff = (0, vb + (y-yb)/H (vt-vb)).
-      const double vaff = vb + (g.y[k] - yb) / H * (vt - vb);
-      fx -= md.background * g.mass[k] * g.vx[k];
-      fy -= md.background * g.mass[k] * (g.vy[k] - vaff);
-      tq -= md.background * g.inertia[k] * g.omega[k];
+      const Drag drag = background_drag(md.background, s.walls, g.mass[k], g.inertia[k], g.y[k], g.vx[k], g.vy[k], g.omega[k]);
+      fx -= drag.fx;
+      fy -= drag.fy;
+      tq -= drag.torque;
     }
     g.fx[k] = fx;
     g.fy[k] = fy;
@@ -485,34 +470,6 @@ void forces_held(System& s, SpringRates* rates) {
   });
 }
 
-// Each field of a wall record beside the per-grain array it mirrors.
-struct WallField {
-  double WallRecord::*field;
-  Column<double>* by_grain;
-};
-std::array<WallField, 8> wall_fields(System& s) {
-  Grains& g = s.grains;
-  WallContacts& wc = s.wall;
-  return {{{&WallRecord::spring_bottom, &g.wall_spring_bottom},
-           {&WallRecord::spring_top, &g.wall_spring_top},
-           {&WallRecord::overlap_bottom, &wc.overlap_bottom},
-           {&WallRecord::overlap_top, &wc.overlap_top},
-           {&WallRecord::fn_bottom, &wc.fn_bottom},
-           {&WallRecord::ft_bottom, &wc.ft_bottom},
-           {&WallRecord::fn_top, &wc.fn_top},
-           {&WallRecord::ft_top, &wc.ft_top}}};
-}
-
-// The per-grain wall state of the candidates into their records (WallRecords).
-void pack_wall_records(System& s) {
-  const Column<std::int32_t>& cand = s.plan.wall_grains;
-  Column<WallRecord>& rec = s.wall_records.rec;
-  rec.resize(cand.size());
-  for (const WallField& f : wall_fields(s))
-    for (std::size_t q = 0; q < cand.size(); ++q) rec[q].*f.field = (*f.by_grain)[static_cast<std::size_t>(cand[q])];
-  s.wall_records.live = true;
-}
-
 template <class Law>
 bool verlet_forces_with(System& s, const Law& law, Finish finish) {
   const Model& md = s.model;
@@ -538,15 +495,6 @@ bool verlet_forces_with(System& s, const Law& law, Finish finish) {
 }
 
 }  // namespace
-
-void settle_wall_records(System& s) {
-  if (!s.wall_records.live) return;
-  const Column<std::int32_t>& cand = s.plan.wall_grains;
-  const Column<WallRecord>& rec = s.wall_records.rec;
-  for (const WallField& f : wall_fields(s))
-    for (std::size_t q = 0; q < cand.size(); ++q) (*f.by_grain)[static_cast<std::size_t>(cand[q])] = rec[q].*f.field;
-  s.wall_records.live = false;
-}
 
 bool verlet_forces(System& s, Finish finish) {
   const Model& m = s.model;

@@ -4,9 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#if defined(GS_HAVE_SUNDIALS)
-#include "sim/sundials_integrators.hpp"
-#endif
+#include "sim/verlet.hpp"
 
 namespace gs {
 
@@ -33,21 +31,6 @@ void VerletIntegrator::steps(System& s, std::span<const WallTarget> targets) {
   advance_steps(s, targets);
   for (std::size_t k = 0; k < targets.size(); ++k) stats_.add_step(s.model.dt);
   stats_.rhs_evaluations += static_cast<std::int64_t>(targets.size());
-}
-
-std::unique_ptr<Integrator> make_integrator(const Config::Integrator& settings) {
-  switch (settings.method) {
-    case IntegratorMethod::Verlet: return std::make_unique<VerletIntegrator>();
-    case IntegratorMethod::Arkode:
-    case IntegratorMethod::Cvode:
-#if defined(GS_HAVE_SUNDIALS)
-      return make_sundials_integrator(settings);
-#else
-      throw std::invalid_argument(std::string("integrator.method = \"") + integrator_name(settings.method) +
-                                  "\" needs SUNDIALS, which this build does not have (GS_WITH_SUNDIALS=OFF)");
-#endif
-  }
-  throw std::invalid_argument("integrator.method: unknown method");
 }
 
 double contact_time_of(const System& s) {

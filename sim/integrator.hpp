@@ -4,6 +4,8 @@
 // (sim/sundials_integrators.hpp) advance the same system, with the same contact law in rate
 // form, as error-controlled references that validate it (docs/INTEGRATORS.md).
 //
+// sim/make_integrator.hpp makes the one the configuration selects.
+//
 // The interface is one virtual call per time step or per batch of steps (steps(), between two
 // looks at the state), never per pair: the Verlet hot loop is gs::advance / gs::advance_steps.
 #include <cstdint>
@@ -70,10 +72,6 @@ class VerletIntegrator final : public Integrator {
   void steps(System& s, std::span<const WallTarget> targets) override;
   std::string description() const override { return "velocity Verlet, fixed dt"; }
 };
-
-// The integrator the configuration selects. Throws std::invalid_argument naming the key when
-// a SUNDIALS method is asked for in a build without SUNDIALS.
-std::unique_ptr<Integrator> make_integrator(const Config::Integrator& settings);
 
 // Undamped contact duration of the two lightest grains of s, pi sqrt(m_min / (2 k_n)) [s]:
 // the time unit of the steppers' step bound and tolerances.

@@ -4,7 +4,6 @@
 // level (sim/kernel.hpp), the same bits in each.
 #include <cstddef>
 
-#include "sim/system.hpp"
 
 namespace gs {
 
@@ -26,21 +25,6 @@ struct DriftArrays {
 // moved more than skin/2 since the last rebuild (Moved) and more than skin/4 (Near); without,
 // whether some grain is faster than the watch's speed (Fast).
 enum DriftFlag : unsigned { kDriftChecked = 1, kDriftMoved = 2, kDriftNear = 4, kDriftFast = 8 };
-
-// The drift pass's view of s (its r_omega, x_ref and y_ref sized to the grains). It reads the
-// skin references only when the watch's bound, plus one step at its speed, could pass skin/2
-// (with 1 % to spare for the rounding of the positions).
-inline DriftArrays drift_arrays(System& s) {
-  Grains& g = s.grains;
-  const double half_skin = 0.5 * s.model.skin;
-  const SkinWatch& w = s.skin_watch;
-  const bool check = w.bound + w.speed * s.model.dt > 0.99 * half_skin;
-  return {g.x.data(),      g.y.data(),       g.vx.data(),     g.vy.data(),    g.omega.data(),
-          g.fx.data(),     g.fy.data(),      g.torque.data(), g.mass.data(),  g.inertia.data(),
-          g.radius.data(), s.r_omega.data(), s.x_ref.data(),  s.y_ref.data(), s.model.dt,
-          s.walls.width,   half_skin * half_skin, 0.25 * half_skin * half_skin, w.speed * w.speed,
-          check};
-}
 
 // Half kick with the forces, drift to t + dt (x wrapped into [0, W)), and on the way the skin
 // criterion (check) or the speed test. Returns DriftFlag bits; skin_after_drift reads them.

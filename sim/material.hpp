@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "sim/config.hpp"
+#include "sim/parameters.hpp"
 
 namespace gs {
 

@@ -1,5 +1,7 @@
 // Neighbour search: a cell list over the periodic-in-x box between the walls gives the Verlet
 // list of candidate pairs; history moves from the old list to the new one by a sorted merge.
+#include "sim/neighbors.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>

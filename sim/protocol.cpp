@@ -8,8 +8,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sim/make_integrator.hpp"
 #include "sim/measure.hpp"
 #include "sim/stationarity.hpp"
+#include "sim/verlet.hpp"
 
 namespace gs {
 namespace {

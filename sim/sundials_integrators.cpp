@@ -14,6 +14,8 @@
 
 #include "sim/contact_law.hpp"
 #include "sim/parallel.hpp"
+#include "sim/neighbors.hpp"
+#include "sim/forces.hpp"
 
 namespace gs {
 namespace {

@@ -1,12 +1,16 @@
 #pragma once
 // The simulated system: model parameters, state, and the derived data of the step loop
-// (Verlet list with contact history, per-contact forces). The step reads as its phases:
-// half kick, drift, neighbours, contact forces, half kick (sim/system.cpp).
+// (Verlet list with contact history, per-contact forces, the step plan). The phases that
+// work on it have their own units: neighbours (sim/neighbors.hpp), forces
+// (sim/forces.hpp), the per-grain kicks (sim/kicks.hpp), and the velocity-Verlet step that
+// runs them in turn (sim/verlet.hpp).
 #include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
 
+#include "sim/contact_law.hpp"
+#include "sim/kicks.hpp"
 #include "sim/model.hpp"
 #include "sim/state.hpp"
 
@@ -43,6 +47,31 @@ inline PairNormal unit_normal(double dx, double dy) {
   const double d = std::sqrt(dx * dx + dy * dy);
   const double inv = 1.0 / d;
   return {d, dx * inv, dy * inv};
+}
+
+// The kinematics of a pair contact (ContactKinematics, sim/contact_law.hpp) from its unit
+// normal n (j to i), r_i + r_j, the relative velocity v_i - v_j and the spins' sum
+// r_i w_i + r_j w_j: the contact points move apart at v_i - v_j - (r_i w_i + r_j w_j) t,
+// t = (-n_y, n_x), split along n and t. Every pair force (both laws' kernels and the ODE
+// integrators' right-hand side) takes these expressions, so all of them see the same bits.
+[[gnu::always_inline]] inline ContactKinematics pair_kinematics(const PairNormal& n, double rsum, double dvx,
+                                                                double dvy, double spin) {
+  const double rvx = dvx - spin * -n.ny;
+  const double rvy = dvy - spin * n.nx;
+  return {rsum - n.d, rvx * n.nx + rvy * n.ny, rvx * -n.ny + rvy * n.nx};
+}
+
+// The background drag on a grain of mass m and moment of inertia I (damping.background, rate
+// b [1/s]) towards the affine velocity field of the walls' motion,
+// v_aff(y) = (0, v_b + (y - y_b) / H (v_t - v_b)): the force -b m (v - v_aff) and the torque
+// -b I omega, as the amounts to subtract.
+struct Drag {
+  double fx, fy, torque;
+};
+[[gnu::always_inline]] inline Drag background_drag(double b, const Walls& w, double m, double I, double y, double vx,
+                                                   double vy, double omega) {
+  const double vaff = w.v_bottom + (y - w.y_bottom) / w.gap() * (w.v_top - w.v_bottom);
+  return {b * m * vx, b * m * (vy - vaff), b * I * omega};
 }
 
 // The force of a pair on grain i [N/m] (on j: minus): fn n + ft t with t = (-n_y, n_x).
@@ -161,80 +190,31 @@ inline double pair_fy(const System& s, std::size_t p) { return pair_fy(s.pairs.f
 inline double pair_gamma_n(const Model& m, const PairList& pl, std::size_t p) { return m.gamma_n0 + pl.crit[p]; }
 inline double pair_gamma_t(const Model& m, const PairList& pl, std::size_t p) { return m.gamma_t0 + m.tfrac * pl.crit[p]; }
 
-// Make a system from grains (x, y, radius, id set; masses filled here) and walls.
-System make_system(const Model& model, Grains grains, const Walls& walls);
-
-// Rebuild the Verlet list by cell list, keeping the history of pairs that stay listed.
-void build_neighbors(System& s);
-// The skin criterion: rebuild once some grain moved more than skin/2 since the last build.
-// advance() also rebuilds once a wall moved more than skin/2 (for its wall candidates).
-bool needs_rebuild(const System& s);
-// The step loop's form of it: after a drift pass that returned `flags` (sim/kicks.hpp), whether
-// to rebuild, with the SkinWatch brought up to date. The same answer as needs_rebuild().
-bool skin_after_drift(System& s, unsigned flags);
-bool walls_moved(const System& s);
-// The step plan of the current list for tiles of `tile` grains (build_neighbors calls it with
-// tile_grains()); also clears the wall contacts of grains that are not wall candidates.
-StepPlan make_step_plan(System& s, std::size_t tile);
-// Write live wall records (WallRecords) back to the per-grain arrays; nothing if not live.
-void settle_wall_records(System& s);
-// Grains per tile of the step plan (default 1024). Tests lower it so that small systems
-// exercise the tiled scatter; results depend on it (the order of sums), not on threads.
-std::size_t& tile_grains();
-// Whether step plans keep their per-grain entries in 16 bits where they fit (default true).
-// Tests turn it off to compare the two forms.
-bool& compact_plan_entries();
-
-// Contact forces, wall forces and background damping at the current positions and velocities.
-// Velocity Verlet's form: each tangential spring first advances by vt dt (contact_law.hpp).
-void compute_forces(System& s);
-// The same, then tile by tile what velocity Verlet does next with the new forces: nothing,
-// its second half kick (advance()), or that and the next step's first half kick and drift
-// (advance_steps, between two steps of a batch). Returns, for KickDrift, whether the skin
-// criterion asks for a rebuild; false otherwise. A KickDrift step is followed by another step
-// before anything can look at it, so under the linear law it skips the per-pair outputs
-// PairList::fn, ::ft and ::overlap (PairList::outputs_stale; the springs, which the law reads,
-// are always written): they are fresh after the batch's last step.
-enum class Finish { None, HalfKick, KickDrift };
-bool verlet_forces(System& s, Finish finish);
-
-// The right-hand side of the tangential springs for the ODE integrators: ds/dt of every listed
-// pair and of each grain's wall contacts [m/s], in the rate form of contact_law.hpp.
-struct SpringRates {
-  std::vector<double> pair;            // by pair of s.pairs
-  std::vector<double> bottom, top;     // by grain
-  // The SpringMode (contact_law.hpp) of each contact: Stick, Load or Track.
-  std::vector<std::uint8_t> pair_mode, bottom_mode, top_mode;
-};
-// The same forces as compute_forces with the springs held at their current values (the law
-// evaluated at the state, nothing updated but the per-contact results), and their rates.
-void compute_forces_and_spring_rates(System& s, SpringRates& r);
-
-// One velocity-Verlet step. The walls move to the given positions at the end of the step
-// (prescribed motion, no accumulation error). Velocities used by the dashpots are the
-// half-step velocities, as in LAMMPS's granular integrators.
-void advance(System& s, double y_bottom_next, double y_top_next);
-
 // Where the walls are at the end of one step [m].
 struct WallTarget {
   double y_bottom, y_top;
 };
 
-// targets.size() velocity-Verlet steps, the k-th ending with the walls at targets[k]: the same
-// bits as as many calls of advance(). Between two steps of the batch the second half kick of
-// one and the first half kick and drift of the next are one pass over each tile's grains,
-// right after its forces, instead of two passes over all grains: one stream of the grain
-// arrays per step less. Velocities at whole steps exist only after the batch's last step, so
-// whatever reads them (samples, health checks) goes between batches.
-void advance_steps(System& s, std::span<const WallTarget> targets);
+// The wall state of the candidates between their records and the per-grain arrays
+// (WallRecords): packing makes the records live; settling writes live records back, and
+// does nothing if they are not live.
+void pack_wall_records(System& s);
+void settle_wall_records(System& s);
 
-// The first half of advance: half kick with the forces at t and drift to t + dt. Returns
-// whether the skin criterion (needs_rebuild) now asks for a rebuild.
-bool kick_and_drift(System& s);
-
-// Restore the history of grain-grain contacts into a freshly built list.
-void set_history(System& s, const ContactHistory& h);
-ContactHistory contact_history(const System& s);
+// The drift pass's view of s (sim/kicks.hpp) (its r_omega, x_ref and y_ref sized to the grains). It reads the
+// skin references only when the watch's bound, plus one step at its speed, could pass skin/2
+// (with 1 % to spare for the rounding of the positions).
+inline DriftArrays drift_arrays(System& s) {
+  Grains& g = s.grains;
+  const double half_skin = 0.5 * s.model.skin;
+  const SkinWatch& w = s.skin_watch;
+  const bool check = w.bound + w.speed * s.model.dt > 0.99 * half_skin;
+  return {g.x.data(),      g.y.data(),       g.vx.data(),     g.vy.data(),    g.omega.data(),
+          g.fx.data(),     g.fy.data(),      g.torque.data(), g.mass.data(),  g.inertia.data(),
+          g.radius.data(), s.r_omega.data(), s.x_ref.data(),  s.y_ref.data(), s.model.dt,
+          s.walls.width,   half_skin * half_skin, 0.25 * half_skin * half_skin, w.speed * w.speed,
+          check};
+}
 
 // Number of threads used by the step loop (1 without OpenMP). Results do not depend on it.
 void set_threads(int n);

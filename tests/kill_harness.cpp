@@ -3,7 +3,7 @@
 // line) and at random instants, resumes each time, and finally compares every checkpoint's
 // digest with an uninterrupted run's. ctest runs a short version; scripts/soak a long one.
 //
-//   kill_harness --sim build/sim/granular-sim [--kills N] [--seed S] [--workdir DIR]
+//   kill_harness --sim build/app/granular-sim [--kills N] [--seed S] [--workdir DIR]
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>

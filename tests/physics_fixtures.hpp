@@ -13,6 +13,8 @@
 #include "sim/measure.hpp"
 #include "sim/model.hpp"
 #include "sim/system.hpp"
+#include "sim/verlet.hpp"
+#include "sim/forces.hpp"
 
 namespace gs::test {
 

@@ -31,7 +31,7 @@ namespace rj = CEREAL_RAPIDJSON_NAMESPACE;
 namespace rj = RAPIDJSON_NAMESPACE;
 #endif
 
-const std::string kSim = std::string(GS_BINARY_DIR) + "/sim/granular-sim";
+const std::string kSim = std::string(GS_BINARY_DIR) + "/app/granular-sim";
 const std::string kAnalyze = std::string(GS_BINARY_DIR) + "/analyzer/granular-analyze";
 
 // As tests/run_fixtures.hpp's small_run_config (the whole protocol in about a second), with

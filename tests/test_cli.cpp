@@ -20,7 +20,7 @@ struct Result {
 };
 
 Result sim(const std::string& args) {
-  const std::string cmd = std::string(GS_BINARY_DIR) + "/sim/granular-sim " + args + " 2>&1";
+  const std::string cmd = std::string(GS_BINARY_DIR) + "/app/granular-sim " + args + " 2>&1";
   Result r{-1, {}};
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -138,7 +138,7 @@ TEST(Cli, AFileSizeLimitEndsTheRunWithExitOneAndKeepsItResumable) {
                              "[compaction]\nwall_speed = 10.0\nrelax_max_time = 0.003\n"
                              "[loading]\ninertial_number = 1e-2\nsamples_per_branch = 20\nmax_cycles = 2\nmin_cycles = 2\n");
   const fs::path run = d / "run";
-  const std::string bin = std::string(GS_BINARY_DIR) + "/sim/granular-sim";
+  const std::string bin = std::string(GS_BINARY_DIR) + "/app/granular-sim";
   const std::string limited = "sh -c 'ulimit -f 64; exec " + bin + " run " + cfg.string() + " --out " + run.string() + " --quiet' 2>&1";
   FILE* p = popen(limited.c_str(), "r");
   std::string out;

@@ -431,7 +431,7 @@ TEST(Config, DocsConfigMdMatchesTable) {
   const auto path = std::filesystem::path(GS_SOURCE_DIR) / "docs" / "CONFIG.md";
   EXPECT_EQ(read_file(path), parameter_table_markdown())
       << path << " is out of date with the parameter table in sim/config.cpp; regenerate it:\n"
-      << "  build/sim/granular-sim check --defaults --markdown > docs/CONFIG.md";
+      << "  build/app/granular-sim check --defaults --markdown > docs/CONFIG.md";
 }
 
 TEST(Config, MarkdownHasOneTablePerSection) {

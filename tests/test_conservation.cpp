@@ -8,6 +8,9 @@
 #include <vector>
 
 #include "tests/physics_fixtures.hpp"
+#include "sim/verlet.hpp"
+#include "sim/neighbors.hpp"
+#include "sim/forces.hpp"
 
 namespace gs {
 namespace {

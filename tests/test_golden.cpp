@@ -26,7 +26,7 @@ using gs::test::shell;
 
 namespace {
 
-const std::string kSim = std::string(GS_BINARY_DIR) + "/sim/granular-sim";
+const std::string kSim = std::string(GS_BINARY_DIR) + "/app/granular-sim";
 const std::string kAnalyze = std::string(GS_BINARY_DIR) + "/analyzer/granular-analyze";
 
 // format version -> the golden run directory of that version

@@ -13,6 +13,9 @@
 
 #include "sim/config.hpp"
 #include "sim/hertz_mindlin.hpp"
+#include "sim/verlet.hpp"
+#include "sim/neighbors.hpp"
+#include "sim/forces.hpp"
 #include "tests/physics_fixtures.hpp"
 
 namespace gs {

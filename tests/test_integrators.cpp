@@ -18,9 +18,13 @@
 #include <vector>
 
 #include "sim/integrator.hpp"
+#include "sim/make_integrator.hpp"
 #include "app/integrator_compare.hpp"
 #include "sim/protocol.hpp"
 #include "app/runner.hpp"
+#include "sim/verlet.hpp"
+#include "sim/neighbors.hpp"
+#include "sim/forces.hpp"
 #include "tests/physics_fixtures.hpp"
 #include "tests/run_fixtures.hpp"
 

@@ -21,6 +21,7 @@
 #include "sim/kernel.hpp"
 #include "sim/parallel.hpp"
 #include "sim/system.hpp"
+#include "sim/neighbors.hpp"
 #include "tests/run_fixtures.hpp"
 #include "tests/shell_fixture.hpp"
 
@@ -77,7 +78,7 @@ TEST(KernelVariants, EveryVariantTheHostRunsEndsWithTheDigestsOfTheBaseline) {
 
 // granular-sim with GS_KERNEL_VARIANT set (empty: unset).
 test::Result sim_version(const std::string& variant) {
-  return test::shell("GS_KERNEL_VARIANT='" + variant + "' " + std::string(GS_BINARY_DIR) + "/sim/granular-sim --version");
+  return test::shell("GS_KERNEL_VARIANT='" + variant + "' " + std::string(GS_BINARY_DIR) + "/app/granular-sim --version");
 }
 
 TEST(KernelVariantChoice, VersionNamesTheChosenVariantAndTheCpu) {

@@ -15,6 +15,7 @@
 #include "app/lammps.hpp"
 #include "sim/model.hpp"
 #include "app/runner.hpp"
+#include "sim/verlet.hpp"
 
 namespace fs = std::filesystem;
 using namespace gs;

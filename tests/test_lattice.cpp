@@ -42,6 +42,8 @@
 #include <vector>
 
 #include "tests/physics_fixtures.hpp"
+#include "sim/neighbors.hpp"
+#include "sim/forces.hpp"
 
 namespace gs {
 namespace {

@@ -28,7 +28,7 @@ namespace ckpt = gs::ckpt;
 
 namespace {
 
-const std::string kSim = std::string(GS_BINARY_DIR) + "/sim/granular-sim";
+const std::string kSim = std::string(GS_BINARY_DIR) + "/app/granular-sim";
 const std::string kAnalyze = std::string(GS_BINARY_DIR) + "/analyzer/granular-analyze";
 
 fs::path scratch(const std::string& name) { return gs::test::scratch("one-writer", name); }

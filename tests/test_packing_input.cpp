@@ -21,6 +21,7 @@
 #include "shell_fixture.hpp"
 #include "sim/generate.hpp"
 #include "app/lammps.hpp"
+#include "app/packing_file.hpp"
 #include "app/packing_input.hpp"
 #include "app/runner.hpp"
 #include "app/snapshot.hpp"
@@ -71,7 +72,7 @@ std::string overlap_refusal(int a, int la, int b, int lb, const std::string& by,
          " of the smaller radius (packing.max_initial_overlap = " + limit + ")";
 }
 
-std::string sim_binary() { return std::string(GS_BINARY_DIR) + "/sim/granular-sim"; }
+std::string sim_binary() { return std::string(GS_BINARY_DIR) + "/app/granular-sim"; }
 
 // A configuration file of the small test box whose packing.file is `packing`.
 fs::path config_file(const std::string& name, const fs::path& packing) {

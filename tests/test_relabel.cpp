@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tests/physics_fixtures.hpp"
+#include "sim/verlet.hpp"
 
 namespace gs {
 namespace {

@@ -13,6 +13,7 @@
 #include "app/host.hpp"
 #include "sim/kernel.hpp"
 #include "app/runner.hpp"
+#include "sim/verlet.hpp"
 
 namespace fs = std::filesystem;
 using namespace gs;

@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "sim/kicks.hpp"
+#include "sim/verlet.hpp"
+#include "sim/neighbors.hpp"
 #include "tests/physics_fixtures.hpp"
 
 namespace gs {

@@ -24,6 +24,7 @@
 #include <cmath>
 
 #include "physics_fixtures.hpp"
+#include "sim/verlet.hpp"
 
 using namespace gs;
 

@@ -17,6 +17,8 @@
 #include "app/runner.hpp"
 #include "app/snapshot.hpp"
 #include "app/tile.hpp"
+#include "sim/verlet.hpp"
+#include "sim/neighbors.hpp"
 #include "tests/physics_fixtures.hpp"
 #include "tests/run_fixtures.hpp"
 

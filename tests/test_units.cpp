@@ -35,7 +35,7 @@ using gs::test::shell;
 namespace {
 
 const fs::path kSource = GS_SOURCE_DIR;
-const std::string kSim = std::string(GS_BINARY_DIR) + "/sim/granular-sim";
+const std::string kSim = std::string(GS_BINARY_DIR) + "/app/granular-sim";
 
 std::string read_text(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

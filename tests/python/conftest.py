@@ -9,7 +9,7 @@ import pytest
 
 BUILD = Path(os.environ.get("GS_BUILD_DIR", Path(__file__).resolve().parents[2] / "build"))
 SOURCE = Path(os.environ.get("GS_SOURCE_DIR", Path(__file__).resolve().parents[2]))
-SIM = BUILD / "sim" / "granular-sim"
+SIM = BUILD / "app" / "granular-sim"
 ANALYZE = BUILD / "analyzer" / "granular-analyze"
 # The golden runs' configuration: 200 grains, three short cycles, about a second.
 GOLDEN = SOURCE / "tests" / "data" / "golden.toml"
