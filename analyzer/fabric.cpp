@@ -5,7 +5,6 @@
 #include <string>
 
 #include "analyzer/network.hpp"
-#include "analyzer/orientation.hpp"
 
 namespace gs::analysis {
 namespace {

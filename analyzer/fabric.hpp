@@ -2,7 +2,7 @@
 // Beyond the paper: the contact-fabric tensor F = <n (x) n> and its anisotropy a_c (Rothenburg
 // and Bathurst 1989): a contact-orientation density 1 + a_c cos(2 (phi - phi_c)) over 180 deg
 // has F's eigenvalues 1/2 +- a_c/4, so a_c = 2 (lambda_1 - lambda_2). phi_c is the major
-// direction from +y towards +x, as the orientation angle (analyzer/orientation.hpp).
+// direction from +y towards +x, as the contact angle (folded_angle, analyzer/network.hpp).
 #include <cstddef>
 #include <vector>
 

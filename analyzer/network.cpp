@@ -3,16 +3,17 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
 #include "analyzer/fit.hpp"
-#include "analyzer/orientation.hpp"
 
 namespace gs::analysis {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kPi = std::numbers::pi;
 
 double ratio(double a, double b) { return b > 0 ? a / b : kNaN; }
 
@@ -40,6 +41,14 @@ ContactClasses classify_contacts(const Peak& peak) {
     c.is_strong[k] = peak.normal_force[k] > c.mean_normal_force;
   }
   return c;
+}
+
+double folded_angle(double nx, double ny) {
+  // phi from +y towards +x in (-pi, pi]; n and -n are one contact line: fold by +-pi.
+  double phi = std::atan2(nx, ny);
+  if (phi > kPi / 2) phi -= kPi;
+  else if (phi <= -kPi / 2) phi += kPi;
+  return phi;
 }
 
 NetworkSplit split_network(const std::vector<double>& fn, const std::vector<char>& is_long,

@@ -3,6 +3,8 @@
 // (long l > 2 Rav, short l <= 2 Rav) and by normal force (strong Fn > <Fn>, weak Fn <= <Fn>);
 // <Fn>_l against l / 2Rav (Fig. 3); the per-contact arrays the network pictures (Fig. 4) need;
 // the force distributions P(Fn/<Fn>). Definitions: docs/ANALYSIS_SECTION4.md.
+// The per-contact conventions here (classes, contact angle) are the ones orientation, fabric and
+// clusters build on, so this unit includes none of them.
 #include <cstddef>
 #include <limits>
 #include <vector>
@@ -21,6 +23,12 @@ struct ContactClasses {
   std::vector<char> is_strong;    // Fn > <Fn>
 };
 ContactClasses classify_contacts(const Peak& peak);
+
+// The angle of the contact line from +y, positive towards +x: phi = atan2(n_x, n_y), folded
+// into (-pi/2, pi/2] [rad]. A contact is an unoriented line, so n and -n are the same contact;
+// the fold is the relabelling i <-> j, under which Fn and Ft (force on i along t = (-n_y, n_x))
+// are both unchanged: F_j . t(-n) = (-F_i) . (-t) = F_i . t. So Ft is kept as stored.
+double folded_angle(double nx, double ny);
 
 // Counts and load (sum of Fn) of the classes. fn, is_long, is_strong: one entry per contact.
 struct NetworkSplit {

@@ -18,14 +18,6 @@ constexpr double kDeg = 180.0 / std::numbers::pi;
 
 }  // namespace
 
-double folded_angle(double nx, double ny) {
-  // phi from +y towards +x in (-pi, pi]; n and -n are one contact line: fold by +-pi.
-  double phi = std::atan2(nx, ny);
-  if (phi > kPi / 2) phi -= kPi;
-  else if (phi <= -kPi / 2) phi += kPi;
-  return phi;
-}
-
 OrientationHistogram orientation_histogram(const std::vector<double>& phi,
                                            const std::vector<double>& fn_over_mean,
                                            const std::vector<double>& ft_over_mean, std::size_t bins) {

@@ -1,7 +1,8 @@
 #pragma once
 // Section IV.B of the paper: <Fn>_phi/<Fn> and <Ft>_phi/<Fn> against the contact angle phi from
 // the loading axis y, for long and short contacts (Figs. 7 and 8), and the fits of Eqs. (2)
-// and (3). Fold convention and bins: docs/ANALYSIS_SECTION4.md.
+// and (3). Fold convention and bins: docs/ANALYSIS_SECTION4.md; the angle itself is
+// folded_angle (analyzer/network.hpp).
 #include <cstddef>
 #include <vector>
 
@@ -9,12 +10,6 @@
 #include "analyzer/run_data.hpp"
 
 namespace gs::analysis {
-
-// The angle of the contact line from +y, positive towards +x: phi = atan2(n_x, n_y), folded
-// into (-pi/2, pi/2] [rad]. A contact is an unoriented line, so n and -n are the same contact;
-// the fold is the relabelling i <-> j, under which Fn and Ft (force on i along t = (-n_y, n_x))
-// are both unchanged: F_j . t(-n) = (-F_i) . (-t) = F_i . t. So Ft is kept as stored.
-double folded_angle(double nx, double ny);
 
 // Bins of phi over (-90 deg, 90 deg]: `bins` equal bins (default 18, 10 deg wide); phi = 90 deg
 // is the same line as -90 deg and goes to the first bin. Empty bins: count 0, NaN means.

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <vector>
 
+#include "analyzer/network.hpp"
 #include "analyzer/orientation.hpp"
 
 namespace gs::analysis {
