@@ -145,17 +145,17 @@ ForceDistribution force_distribution(const std::vector<double>& f_over_mean, dou
   return force_distribution(f_over_mean, bin_width, std::max(max_f, bin_width) * (1 + 1e-12));
 }
 
-void add_network(const Peak& peak, Report& report, const NetworkOptions& options) {
-  const ContactClasses c = classify_contacts(peak);
-  const std::size_t nc = peak.contacts();
-  const double mean_fn = c.mean_normal_force;
-  const std::string sec = "network";
+namespace {
 
-  // Fractions of contacts and of load (sum of Fn) by class.
-  const NetworkSplit s = split_network(peak.normal_force, c.is_long, c.is_strong);
+const std::string kSection = "network";
+
+// Fractions of contacts and of load (sum of Fn) by class.
+void report_class_fractions(const ContactClasses& c, const NetworkSplit& s, Report& report) {
+  const std::string& sec = kSection;
   const double n = static_cast<double>(s.contacts);
   report.scalar(sec, "contacts", n, "1", "grain-grain contacts at the peak (walls excluded)");
-  report.scalar(sec, "mean_normal_force", mean_fn, "N/m", "<Fn> over the grain-grain contacts at the peak");
+  report.scalar(sec, "mean_normal_force", c.mean_normal_force, "N/m",
+                "<Fn> over the grain-grain contacts at the peak");
   report.scalar(sec, "two_rav", c.two_rav, "m", "2 Rav, the long/short threshold of the branch vector length");
   report.scalar(sec, "long_fraction", ratio(static_cast<double>(s.long_contacts), n), "1",
                 "fraction of contacts that are long (l > 2 Rav, Sec. IV.A)");
@@ -181,24 +181,49 @@ void add_network(const Peak& peak, Report& report, const NetworkOptions& options
   report.scalar(sec, "long_among_strong", ratio(static_cast<double>(s.strong_long_contacts),
                                                 static_cast<double>(s.strong_contacts)), "1",
                 "fraction of strong contacts that are long");
+}
+
+// <Fn> of the long and of the short contacts, each over <Fn> of all.
+void report_class_mean_forces(const Peak& peak, const ContactClasses& c, const NetworkSplit& s, Report& report) {
+  const double n = static_cast<double>(s.contacts);
+  const double mean_fn = c.mean_normal_force;
   double sum_long = 0, sum_short = 0;
-  for (std::size_t k = 0; k < nc; ++k) (c.is_long[k] ? sum_long : sum_short) += peak.normal_force[k];
-  report.scalar(sec, "mean_fn_long", ratio(ratio(sum_long, static_cast<double>(s.long_contacts)), mean_fn), "1",
+  for (std::size_t k = 0; k < peak.contacts(); ++k) (c.is_long[k] ? sum_long : sum_short) += peak.normal_force[k];
+  report.scalar(kSection, "mean_fn_long", ratio(ratio(sum_long, static_cast<double>(s.long_contacts)), mean_fn), "1",
                 "<Fn> of long contacts / <Fn>");
-  report.scalar(sec, "mean_fn_short",
+  report.scalar(kSection, "mean_fn_short",
                 ratio(ratio(sum_short, n - static_cast<double>(s.long_contacts)), mean_fn), "1",
                 "<Fn> of short contacts / <Fn>");
+}
 
-  // Fig. 3: <Fn>_l / <Fn> against l / 2Rav; and the per-contact line Fn/<Fn> = c0 + c1 l/2Rav,
-  // whose zero crossing is l = 2Rav in the affine (monodisperse) regime.
-  std::vector<double> lr(nc), fr(nc), tr(nc), phi(nc);
+// Per contact, the dimensionless quantities the figures plot: l / 2Rav, Fn/<Fn>, Ft/<Fn>,
+// |Ft|/<Fn> and the contact angle.
+struct ContactRatios {
+  std::vector<double> length, fn, ft, abs_ft;   // l/2Rav, Fn/<Fn>, Ft/<Fn>, |Ft|/<Fn>
+  std::vector<double> phi;                      // folded_angle [rad]
+};
+
+ContactRatios contact_ratios(const Peak& peak, const ContactClasses& c) {
+  const std::size_t nc = peak.contacts();
+  ContactRatios r;
+  r.length.resize(nc);
+  r.fn.resize(nc);
+  r.ft.resize(nc);
+  r.abs_ft.resize(nc);
+  r.phi.resize(nc);
   for (std::size_t k = 0; k < nc; ++k) {
-    lr[k] = c.length[k] / c.two_rav;
-    fr[k] = ratio(peak.normal_force[k], mean_fn);
-    tr[k] = ratio(peak.tangential_force[k], mean_fn);
-    phi[k] = folded_angle(peak.normal_x[k], peak.normal_y[k]);
+    r.length[k] = c.length[k] / c.two_rav;
+    r.fn[k] = ratio(peak.normal_force[k], c.mean_normal_force);
+    r.ft[k] = ratio(peak.tangential_force[k], c.mean_normal_force);
+    r.abs_ft[k] = std::abs(r.ft[k]);
+    r.phi[k] = folded_angle(peak.normal_x[k], peak.normal_y[k]);
   }
-  const LengthBins lb = fn_by_length(lr, fr, options.length_bins, 1.0);
+  return r;
+}
+
+// Fig. 3: <Fn>_l / <Fn> against l / 2Rav, with l = 2Rav a bin edge.
+Table fn_by_length_table(const ContactRatios& r, std::size_t bins) {
+  const LengthBins lb = fn_by_length(r.length, r.fn, bins, 1.0);
   Table t;
   t.description = "Fig. 3: mean normal force of contacts binned by branch vector length";
   t.add("l_over_2rav", "1", lb.centre);
@@ -206,27 +231,35 @@ void add_network(const Peak& peak, Report& report, const NetworkOptions& options
   t.add("fn_over_mean", "1", lb.mean_fn);
   t.add("fn_over_mean_error", "1", lb.error_fn);
   t.add("count", "1", lb.count);
-  report.tables["network/fn_by_length"] = std::move(t);
-  const LineFit line = fit_line(lr, fr);
+  return t;
+}
+
+// The per-contact line Fn/<Fn> = c0 + c1 l/2Rav and its zero crossing, which is l = 2Rav in the
+// affine (monodisperse) regime.
+void report_length_fit(const ContactRatios& r, Report& report) {
+  const std::string& sec = kSection;
+  const std::vector<double>& lr = r.length;
+  const LineFit line = fit_line(lr, r.fn);
   report.scalar(sec, "fn_length_slope", line.c1, "1",
                 "slope c1 of the per-contact fit Fn/<Fn> = c0 + c1 l/2Rav", line.c1_error);
   report.scalar(sec, "fn_length_intercept", line.c0, "1", "intercept c0 of that fit", line.c0_error);
-  {
-    // l0 = -c0/c1; error by propagation with the covariance of (c0, c1) for a centred x.
-    const double l0 = -line.c0 / line.c1;
-    double mx = 0;
-    for (const double v : lr) mx += v;
-    mx /= std::max<double>(1, static_cast<double>(lr.size()));
-    // Var(l0) = (Var(c0) + 2 l0 Cov(c0,c1) + l0^2 Var(c1)) / c1^2, Cov(c0, c1) = -mx Var(c1).
-    const double v1 = line.c1_error * line.c1_error, v0 = line.c0_error * line.c0_error;
-    const double var = (v0 - 2 * l0 * mx * v1 + l0 * l0 * v1) / (line.c1 * line.c1);
-    report.scalar(sec, "fn_zero_length", l0, "1",
-                  "l/2Rav where that line reaches Fn = 0 (1 in the affine regime, Fig. 3)",
-                  std::sqrt(std::max(0.0, var)));
-  }
+  // l0 = -c0/c1; error by propagation with the covariance of (c0, c1) for a centred x.
+  const double l0 = -line.c0 / line.c1;
+  double mx = 0;
+  for (const double v : lr) mx += v;
+  mx /= std::max<double>(1, static_cast<double>(lr.size()));
+  // Var(l0) = (Var(c0) + 2 l0 Cov(c0,c1) + l0^2 Var(c1)) / c1^2, Cov(c0, c1) = -mx Var(c1).
+  const double v1 = line.c1_error * line.c1_error, v0 = line.c0_error * line.c0_error;
+  const double var = (v0 - 2 * l0 * mx * v1 + l0 * l0 * v1) / (line.c1 * line.c1);
+  report.scalar(sec, "fn_zero_length", l0, "1",
+                "l/2Rav where that line reaches Fn = 0 (1 in the affine regime, Fig. 3)",
+                std::sqrt(std::max(0.0, var)));
+}
 
-  // Fig. 4: per-contact arrays for the network pictures (positions in the box, branch vector
-  // for periodic crossings, classes).
+// Fig. 4: per-contact arrays for the network pictures (positions in the box, branch vector
+// for periodic crossings, classes).
+Table contacts_table(const Peak& peak, const ContactClasses& c, const ContactRatios& r) {
+  const std::size_t nc = peak.contacts();
   Table pc;
   pc.description = "Fig. 4: contacts at the peak (x_i - x_j = branch, minimum image in x)";
   std::vector<double> xi(nc), yi(nc), xj(nc), yj(nc), is_long(nc), is_strong(nc), phi_deg(nc);
@@ -238,7 +271,7 @@ void add_network(const Peak& peak, Report& report, const NetworkOptions& options
     yj[k] = peak.y.at(j);
     is_long[k] = c.is_long[k];
     is_strong[k] = c.is_strong[k];
-    phi_deg[k] = phi[k] * 180.0 / 3.14159265358979323846;
+    phi_deg[k] = r.phi[k] * 180.0 / 3.14159265358979323846;
   }
   pc.add("i", "1", std::vector<double>(peak.ci.begin(), peak.ci.end()));
   pc.add("j", "1", std::vector<double>(peak.cj.begin(), peak.cj.end()));
@@ -250,18 +283,24 @@ void add_network(const Peak& peak, Report& report, const NetworkOptions& options
   pc.add("branch_y", "m", peak.branch_y);
   pc.add("fn", "N/m", peak.normal_force);
   pc.add("ft", "N/m", peak.tangential_force);
-  pc.add("fn_over_mean", "1", fr);
-  pc.add("l_over_2rav", "1", lr);
+  pc.add("fn_over_mean", "1", r.fn);
+  pc.add("l_over_2rav", "1", r.length);
   pc.add("phi_deg", "deg", phi_deg);
   pc.add("is_long", "1", is_long);
   pc.add("is_strong", "1", is_strong);
-  report.tables["network/contacts"] = std::move(pc);
+  return pc;
+}
+
+Table grains_table(const Peak& peak) {
   Table gr;
   gr.description = "grains at the peak (for the network pictures)";
   gr.add("x", "m", peak.x);
   gr.add("y", "m", peak.y);
   gr.add("radius", "m", peak.radius);
-  report.tables["network/grains"] = std::move(gr);
+  return gr;
+}
+
+Table box_table(const Peak& peak, double mean_fn) {
   Table box;
   box.description = "the box at the peak: periodic in x with period width, walls at y_bottom, y_top";
   box.add("width", "m", {peak.width});
@@ -269,49 +308,84 @@ void add_network(const Peak& peak, Report& report, const NetworkOptions& options
   box.add("y_top", "m", {peak.y_top});
   box.add("mean_radius", "m", {peak.mean_radius});
   box.add("mean_normal_force", "N/m", {mean_fn});
-  report.tables["network/box"] = std::move(box);
+  return box;
+}
 
-  // Force distributions P(Fn/<Fn>) of all, long and short contacts on common bins, and of
-  // |Ft|/<Fn>; the exponential tail P ~ exp(-beta f) over f > 1 by a line through ln P.
-  std::vector<double> fl, fs, ta(nc);
-  for (std::size_t k = 0; k < nc; ++k) {
-    (c.is_long[k] ? fl : fs).push_back(fr[k]);
-    ta[k] = std::abs(tr[k]);
-  }
-  double max_f = options.force_bin_width;
-  for (std::size_t k = 0; k < nc; ++k) max_f = std::max({max_f, fr[k], ta[k]});
+// P(Fn/<Fn>) of all, long and short contacts and P(|Ft|/<Fn>), on common bins so that the
+// curves compare bin by bin.
+struct ForceDistributions {
+  ForceDistribution all, long_contacts, short_contacts, abs_ft;
+};
+
+ForceDistributions force_distributions(const ContactClasses& c, const ContactRatios& r, double bin_width) {
+  std::vector<double> fl, fs;
+  for (std::size_t k = 0; k < r.fn.size(); ++k) (c.is_long[k] ? fl : fs).push_back(r.fn[k]);
+  double max_f = bin_width;
+  for (std::size_t k = 0; k < r.fn.size(); ++k) max_f = std::max({max_f, r.fn[k], r.abs_ft[k]});
   max_f *= 1 + 1e-12;
-  const ForceDistribution da = force_distribution(fr, options.force_bin_width, max_f);
-  const ForceDistribution dl = force_distribution(fl, options.force_bin_width, max_f);
-  const ForceDistribution ds = force_distribution(fs, options.force_bin_width, max_f);
-  const ForceDistribution dt = force_distribution(ta, options.force_bin_width, max_f);
+  return {force_distribution(r.fn, bin_width, max_f), force_distribution(fl, bin_width, max_f),
+          force_distribution(fs, bin_width, max_f), force_distribution(r.abs_ft, bin_width, max_f)};
+}
+
+Table force_distribution_table(const ForceDistributions& d) {
   Table fd;
   fd.description = "P(F/<Fn>): probability densities (sum * bin width = 1) of Fn/<Fn> (all, long, "
                    "short contacts) and |Ft|/<Fn>";
-  fd.add("f", "1", da.centre);
-  fd.add("p_fn", "1", da.density);
-  fd.add("p_fn_long", "1", dl.density);
-  fd.add("p_fn_short", "1", ds.density);
-  fd.add("p_ft", "1", dt.density);
-  fd.add("count_fn", "1", da.count);
-  report.tables["forces/distribution"] = std::move(fd);
+  fd.add("f", "1", d.all.centre);
+  fd.add("p_fn", "1", d.all.density);
+  fd.add("p_fn_long", "1", d.long_contacts.density);
+  fd.add("p_fn_short", "1", d.short_contacts.density);
+  fd.add("p_ft", "1", d.abs_ft.density);
+  fd.add("count_fn", "1", d.all.count);
+  return fd;
+}
+
+// The exponential tail P ~ exp(-beta f) over f > 1 by a line through ln P.
+void report_force_tail(const ForceDistribution& all, Report& report) {
   std::vector<double> tx, ty;
-  for (std::size_t q = 0; q < da.centre.size(); ++q)
-    if (da.centre[q] > 1 && da.count[q] >= 5) {   // bins with >= 5 contacts: ln P is not dominated by noise
-      tx.push_back(da.centre[q]);
-      ty.push_back(std::log(da.density[q]));
+  for (std::size_t q = 0; q < all.centre.size(); ++q)
+    if (all.centre[q] > 1 && all.count[q] >= 5) {   // bins with >= 5 contacts: ln P is not dominated by noise
+      tx.push_back(all.centre[q]);
+      ty.push_back(std::log(all.density[q]));
     }
   const LineFit tail = fit_line(tx, ty);
   report.scalar("forces", "tail_beta", -tail.c1, "1",
                 "beta of the strong-force tail P(Fn/<Fn>) ~ exp(-beta Fn/<Fn>), fit over Fn > <Fn> "
                 "(bins with >= 5 contacts)", tail.c1_error);
   report.scalar("forces", "tail_bins", static_cast<double>(tail.points), "1", "bins in that tail fit");
+}
+
+// The largest Fn/<Fn> and <|Ft|>/<Fn>: how far the strong tail reaches, how much friction is used.
+void report_force_ratios(const ContactRatios& r, const NetworkSplit& s, Report& report) {
   double max_ratio = 0;
-  for (const double f : fr) max_ratio = std::max(max_ratio, f);
+  for (const double f : r.fn) max_ratio = std::max(max_ratio, f);
   report.scalar("forces", "max_fn_over_mean", max_ratio, "1", "largest Fn/<Fn>");
   double sum_abs_ft = 0;
-  for (const double v : ta) sum_abs_ft += v;
-  report.scalar("forces", "mean_abs_ft_over_fn", ratio(sum_abs_ft, n), "1", "<|Ft|>/<Fn>");
+  for (const double v : r.abs_ft) sum_abs_ft += v;
+  report.scalar("forces", "mean_abs_ft_over_fn", ratio(sum_abs_ft, static_cast<double>(s.contacts)), "1",
+                "<|Ft|>/<Fn>");
+}
+
+}  // namespace
+
+void add_network(const Peak& peak, Report& report, const NetworkOptions& options) {
+  const ContactClasses c = classify_contacts(peak);
+  const NetworkSplit s = split_network(peak.normal_force, c.is_long, c.is_strong);
+  report_class_fractions(c, s, report);
+  report_class_mean_forces(peak, c, s, report);
+
+  const ContactRatios r = contact_ratios(peak, c);
+  report.tables["network/fn_by_length"] = fn_by_length_table(r, options.length_bins);
+  report_length_fit(r, report);
+
+  report.tables["network/contacts"] = contacts_table(peak, c, r);
+  report.tables["network/grains"] = grains_table(peak);
+  report.tables["network/box"] = box_table(peak, c.mean_normal_force);
+
+  const ForceDistributions d = force_distributions(c, r, options.force_bin_width);
+  report.tables["forces/distribution"] = force_distribution_table(d);
+  report_force_tail(d.all, report);
+  report_force_ratios(r, s, report);
 }
 
 }  // namespace gs::analysis
