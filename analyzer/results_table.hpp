@@ -121,7 +121,7 @@ RunAnalysis report_from_row(const ResultsTable& table, std::size_t row);
 // Every row of the table, in file order.
 std::vector<RunAnalysis> analyses_from_table(const ResultsTable& table);
 
-// What granular-analyze needs of a sweep's manifest (DIR/sweep.json, sweep/design.hpp) to write
+// What granular-analyze needs of a sweep's manifest (DIR/sweep.json, sweep/manifest.hpp) to write
 // rows for its runs: the table layout and each point's identity.
 struct ManifestPoint {
   std::int64_t index = -1;

@@ -1,6 +1,5 @@
 #include "sweep/design.hpp"
 
-#include <unistd.h>
 #include <xxhash.h>
 
 #include <algorithm>
@@ -14,9 +13,6 @@
 
 #include <toml++/toml.h>
 
-#include "checkpoints/json.hpp"
-#include "app/snapshot.hpp"
-#include "sweep/results.hpp"
 
 namespace fs = std::filesystem;
 
@@ -31,16 +27,6 @@ int axis_rank(const std::string& key) {
   if (key == "packing.polydispersity") return 0;
   if (key == "contact.friction") return 1;
   return 2;
-}
-
-std::string read_file(const fs::path& file, const std::string& what) {
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) throw SweepError(file.string() + ": " + what + " does not exist or is not a file");
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  if (!in) throw SweepError(file.string() + ": " + what + " cannot be read");
-  return os.str();
 }
 
 toml::table parse_toml(const std::string& text, const std::string& file) {
@@ -96,39 +82,17 @@ void set_key(toml::table& t, const std::string& key, const toml::node& value) {
   value.visit([&](const auto& v) { s.insert_or_assign(field, v); });
 }
 
-// What granular-analyze needs to write rows of this design's results table (the columns'
-// design-dependent part, sweep/results.hpp).
-void results_layout_json(json::PrettyWriter& w, const Design& d) {
-  const analysis::TableLayout l = table_layout(d);
-  w.StartObject();
-  json::key(w, "axes");
-  w.StartArray();
-  for (const auto& a : l.axes) {
-    w.StartObject();
-    json::field(w, "label", a.label);
-    json::field(w, "key", a.key);
-    json::field(w, "unit", a.unit);
-    w.EndObject();
-  }
-  w.EndArray();
-  json::field(w, "cycles", l.cycles);
-  json::field(w, "branch_samples", l.branch_samples);
-  w.EndObject();
-}
-
-void write_manifest(const Design& d, const fs::path& file) {
-  // Unique temporary name: Slurm array tasks may write the same manifest at the same time.
-  const fs::path tmp = file.string() + ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << manifest_json(d);
-    out.flush();
-    if (!out) throw std::runtime_error(tmp.string() + ": cannot write");
-  }
-  fs::rename(tmp, file);
-}
-
 }  // namespace
+
+std::string read_text(const fs::path& file, const std::string& what) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) throw SweepError(file.string() + ": " + what + " does not exist or is not a file");
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  if (!in) throw SweepError(file.string() + ": " + what + " cannot be read");
+  return os.str();
+}
 
 std::vector<std::int64_t> parse_point_list(const std::string& text, std::int64_t points) {
   std::vector<std::int64_t> out;
@@ -193,7 +157,7 @@ toml::table base_configuration(const toml::table& sweep, const toml::table& sect
     fs::path b = n->as_string()->get();
     if (b.is_relative()) b = file.parent_path() / b;
     d.base_file = b.lexically_normal().string();
-    const std::string btext = read_file(b, "the base configuration (sweep.base)");
+    const std::string btext = read_text(b, "the base configuration (sweep.base)");
     parse_config(btext, d.base_file);  // its own errors name it
     base = parse_toml(btext, d.base_file);
   }
@@ -371,83 +335,7 @@ Design parse_design(const std::string& text, const fs::path& file) {
 }
 
 Design load_design(const fs::path& file) {
-  return parse_design(read_file(file, "sweep file"), file);
-}
-
-std::string manifest_json(const Design& d) {
-  json::rj::StringBuffer out;
-  json::PrettyWriter w(out);
-  w.SetIndent(' ', 2);
-  w.StartObject();
-  json::field(w, "format", "granular-solids-sweep");
-  json::field(w, "format_version", std::int64_t{1});
-  json::field(w, "name", d.name);
-  json::field(w, "design_digest", d.digest);
-  json::field(w, "sweep_file", fs::absolute(d.file).lexically_normal().string());
-  json::field(w, "base_file", d.base_file);
-  json::field(w, "sweep_text", d.text);
-  json::field(w, "order", "seed-major: every combination of the axes with the first seed, then the next seed; the last axis "
-                "varies fastest");
-  json::key(w, "axes");
-  w.StartArray();
-  for (const Axis& a : d.axes) {
-    w.StartObject();
-    json::field(w, "key", a.key);
-    json::field(w, "label", a.label);
-    json::key(w, "values");
-    w.StartArray();
-    for (const std::string& v : a.values) json::string(w, v);
-    w.EndArray();
-    w.EndObject();
-  }
-  w.EndArray();
-  json::key(w, "seeds");
-  w.StartArray();
-  for (const std::uint64_t seed : d.seeds) w.Uint64(seed);
-  w.EndArray();
-  json::key(w, "results_layout");
-  results_layout_json(w, d);
-  json::key(w, "points");
-  w.StartArray();
-  for (const Point& p : d.points) {
-    w.StartObject();
-    json::field(w, "index", p.index);
-    json::field(w, "name", p.name);
-    json::field(w, "dir", "runs/" + p.name);
-    json::key(w, "seed");
-    w.Uint64(p.seed);
-    json::field(w, "run_id", run_id_of(p.config_toml));
-    json::key(w, "values");
-    w.StartObject();
-    for (std::size_t a = 0; a < d.axes.size(); ++a) json::field(w, d.axes[a].key, d.axes[a].values[p.value[a]]);
-    w.EndObject();
-    w.EndObject();
-  }
-  w.EndArray();
-  w.EndObject();
-  return std::string(out.GetString(), out.GetSize()) + "\n";
-}
-
-void write_or_check_manifest(const Design& d, const fs::path& dir) {
-  const fs::path file = dir / "sweep.json";
-  std::error_code ec;
-  if (fs::exists(file, ec)) {
-    const std::string old = read_file(file, "sweep manifest");
-    const std::string key = "\"design_digest\": \"";
-    const auto at = old.find(key);
-    const std::string digest = at == std::string::npos ? "" : old.substr(at + key.size(), 32);
-    if (digest != d.digest)
-      throw SweepError(file.string() + ": this directory holds another sweep (design_digest " +
-                       (digest.empty() ? std::string("missing") : digest) + ", this design's is " + d.digest +
-                       "); choose a new --out, or rerun with the sweep file that made it");
-    // The same design from a granular-sweep that wrote no results layout: granular-analyze
-    // needs it to append rows, so the manifest is written again (same design, same digest).
-    if (old.find("\"results_layout\"") == std::string::npos) write_manifest(d, file);
-    return;
-  }
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw SweepError(dir.string() + ": exists and is not a directory");
-  fs::create_directories(dir / "runs");
-  write_manifest(d, file);
+  return parse_design(read_text(file, "sweep file"), file);
 }
 
 }  // namespace gs::sweep

@@ -66,15 +66,9 @@ struct Design {
 Design parse_design(const std::string& text, const std::filesystem::path& file);
 Design load_design(const std::filesystem::path& file);
 
-// The manifest DIR/sweep.json: the design (file, text, axes, seeds), the results table's
-// layout (results_layout: axes with key and unit, cycles, branch_samples) and every point
-// (index, name, directory, seed, overrides, run_id).
-std::string manifest_json(const Design& d);
-
-// Writes DIR/sweep.json, or checks that an existing one records the same design (digest):
-// a different design in the same DIR throws SweepError. One of the same design without a
-// results_layout is written again.
-void write_or_check_manifest(const Design& d, const std::filesystem::path& dir);
+// The text of FILE; SweepError "FILE: WHAT does not exist or is not a file" (or "cannot be
+// read") otherwise.
+std::string read_text(const std::filesystem::path& file, const std::string& what);
 
 // "25,1,13-15" -> {25, 1, 13, 14, 15}: indices below `points`, no repeats; SweepError otherwise.
 std::vector<std::int64_t> parse_point_list(const std::string& text, std::int64_t points);

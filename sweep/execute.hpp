@@ -60,9 +60,4 @@ inline int worse_exit_code(int so_far, int point) {
   return point != 0 || so_far != 0 ? 1 : 0;
 }
 
-// The points `which` one after the other in this process, with progress lines. Returns 0, or
-// the worst code of a point (2 before 1).
-int run_in_turn(const Design& d, const std::filesystem::path& dir, const ExecOptions& opt,
-                const std::vector<std::int64_t>& which);
-
 }  // namespace gs::sweep

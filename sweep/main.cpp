@@ -24,7 +24,8 @@
 #include "sim/generate.hpp"
 #include "app/runner.hpp"
 #include "sweep/execute.hpp"
-#include "sweep/progress.hpp"
+#include "sweep/manifest.hpp"
+#include "sweep/plain_mode.hpp"
 #include "sweep/results.hpp"
 #ifdef GS_HAVE_MPI
 #include "sweep/mpi_mode.hpp"

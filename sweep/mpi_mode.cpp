@@ -12,6 +12,8 @@
 #include <thread>
 
 #include "checkpoints/run_directory.hpp"
+#include "sweep/manifest.hpp"
+#include "sweep/plain_mode.hpp"
 #include "sweep/progress.hpp"
 #include "sweep/results.hpp"
 

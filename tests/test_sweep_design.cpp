@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "sweep/design.hpp"
+#include "sweep/manifest.hpp"
 
 namespace fs = std::filesystem;
 using namespace gs::sweep;

@@ -1,0 +1,22 @@
+#pragma once
+// The sweep's manifest DIR/sweep.json (docs/SWEEP.md "The manifest"): the design it holds and
+// the results table's layout, so that a rerun recognises its directory and granular-analyze can
+// write rows for its runs.
+#include <filesystem>
+#include <string>
+
+#include "sweep/design.hpp"
+
+namespace gs::sweep {
+
+// The manifest's text: the design (file, text, axes, seeds, design digest), the results table's
+// layout (results_layout: axes with key and unit, cycles, branch_samples) and every point
+// (index, name, directory, seed, run_id, values).
+std::string manifest_json(const Design& d);
+
+// Writes DIR/sweep.json, or checks that an existing one records the same design (digest):
+// a different design in the same DIR throws SweepError. One of the same design without a
+// results_layout is written again.
+void write_or_check_manifest(const Design& d, const std::filesystem::path& dir);
+
+}  // namespace gs::sweep
