@@ -235,11 +235,14 @@ void append_run(const fs::path& dir, const SweepManifest& m, const fs::path& man
     return;
   }
   if (const auto r = before.find(name)) {
-    const std::string digest = config_digest(read_file_text(dir / gs::ckpt::kRunConfigFile));
-    if (before.cell(*r, "config_digest") != digest)
+    // The point's digest from the manifest, or the text form of the run directory's run.toml.
+    const std::string& recorded = before.cell(*r, "config_digest");
+    const std::string text_form = text_digest(read_file_text(dir / gs::ckpt::kRunConfigFile));
+    if (recorded != point->second.config_digest && recorded != text_form)
       throw TableError(table.string() + ":" + std::to_string(before.lines[*r]) + ": point " + name +
-                       " is recorded with config_digest " + before.cell(*r, "config_digest") + ", " +
-                       (dir / gs::ckpt::kRunConfigFile).string() + " has " + digest +
+                       " is recorded with config_digest " + recorded + ", " +
+                       (point->second.config_digest.empty() ? (dir / gs::ckpt::kRunConfigFile).string() + " has " + text_form
+                                                            : manifest_file.string() + " has " + point->second.config_digest) +
                        ": the table holds another run under this name; use another --results FILE");
     ++a.present;
     a.listing += name + "\tin the table\n";
@@ -264,7 +267,9 @@ void append_run(const fs::path& dir, const SweepManifest& m, const fs::path& man
     f.index = point->second.index;
     f.seed = point->second.seed;
     f.axis_values = point->second.values;
-    f.config_digest = config_digest(run.config_toml);
+    // A manifest of an earlier granular-sweep has no point digests: the text form stands in,
+    // which granular-sweep accepts as long as it can recompute it.
+    f.config_digest = point->second.config_digest.empty() ? text_digest(run.config_toml) : point->second.config_digest;
     f.producer = gs::kProducer;
     const Row row = finished_run_row(*m.layout, dir, f, run, table_analysis(dir, run));
     const bool added = append_row(table, *m.layout, row) == Appended::Added;

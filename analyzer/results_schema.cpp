@@ -264,7 +264,9 @@ void add_fixed_columns(const TableLayout& layout, std::vector<ColumnInfo>& c) {
   c.push_back({"seed", "1", "packing.seed of the point (its packing)", K::Integer});
   for (const AxisColumn& a : layout.axes)
     c.push_back({a.label, a.unit, kAxisPrefix + a.key + ": the point's value", K::Text});
-  c.push_back({"config_digest", "-", "XXH3-128 of the point's resolved configuration TOML (RUN/run.toml), 32 hex digits",
+  c.push_back({"config_digest", "-",
+               "identifies the point's configuration: XXH3-128 of its keys that differ from their reference "
+               "values (docs/SWEEP.md, Digests), or of the text of its RUN/run.toml; 32 hex digits",
                K::Text});
   c.push_back({"checkpoint", "-", "file name of the run's last checkpoint (RUN/checkpoints/), the one analysed", K::Text});
   c.push_back({"checkpoint_digest", "-", "the state digest the run's journal records for that checkpoint", K::Text});

@@ -5,6 +5,7 @@
 #include <unistd.h>
 #include <xxhash.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cinttypes>
 #include <cmath>
@@ -619,8 +620,8 @@ std::string sidecar_text(const TableLayout& layout) {
 
 fs::path lock_path(const fs::path& table) { return table.string() + ".lock"; }
 
-std::string config_digest(const std::string& config_toml) {
-  const XXH128_hash_t h = XXH3_128bits(config_toml.data(), config_toml.size());
+std::string text_digest(const std::string& text) {
+  const XXH128_hash_t h = XXH3_128bits(text.data(), text.size());
   char buf[40];
   std::snprintf(buf, sizeof buf, "%016" PRIx64 "%016" PRIx64, static_cast<std::uint64_t>(h.high64),
                 static_cast<std::uint64_t>(h.low64));
@@ -785,7 +786,8 @@ void check_layout(const ResultsTable& t, const TableLayout& layout) {
                    "(--results FILE)");
 }
 
-Appended append_row(const fs::path& file, const TableLayout& layout, const Row& row) {
+Appended append_row(const fs::path& file, const TableLayout& layout, const Row& row,
+                    const std::vector<std::string>& same_configuration) {
   const std::vector<ColumnInfo> columns = table_columns(layout);
   if (row.size() != columns.size())
     throw std::logic_error("append_row: a row of " + std::to_string(row.size()) + " cells for " +
@@ -799,7 +801,10 @@ Appended append_row(const fs::path& file, const TableLayout& layout, const Row& 
   std::size_t digest_col = 0;
   while (columns[digest_col].name != "config_digest") ++digest_col;
   if (const auto r = t.find(row[0])) {
-    if (t.rows[*r][digest_col] == row[digest_col]) return Appended::AlreadyPresent;
+    const std::string& recorded = t.rows[*r][digest_col];
+    if (recorded == row[digest_col] ||
+        std::find(same_configuration.begin(), same_configuration.end(), recorded) != same_configuration.end())
+      return Appended::AlreadyPresent;
     throw TableError(file.string() + ":" + std::to_string(t.lines[*r]) + ": point " + row[0] + " is recorded with config_digest " +
                      t.rows[*r][digest_col] + ", this run's configuration has " + row[digest_col] +
                      ": the table holds a run of another configuration under this name; write into another file "
@@ -984,6 +989,8 @@ SweepManifest read_manifest(const fs::path& file) {
     mp.index = static_cast<std::int64_t>(need(p.get("index"), Json::Type::Number, "points[].index").number);
     mp.seed = static_cast<std::uint64_t>(need(p.get("seed"), Json::Type::Number, "points[].seed").number);
     mp.run_id = need(p.get("run_id"), Json::Type::String, "points[].run_id").string;
+    if (const Json* digest = p.get("config_digest"))
+      mp.config_digest = need(digest, Json::Type::String, "points[].config_digest").string;
     const Json& values = need(p.get("values"), Json::Type::Object, "points[].values");
     for (const std::string& key : axis_keys)
       mp.values.push_back(need(values.get(key), Json::Type::String, "points[].values." + key).string);

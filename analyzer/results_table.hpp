@@ -36,8 +36,11 @@ std::string sidecar_text(const TableLayout& layout);
 // results.csv -> results-columns.csv is sidecar_path (analyzer/csv.hpp); FILE.lock; FILE.tmp.
 std::filesystem::path lock_path(const std::filesystem::path& table);
 
-// XXH3-128 of a resolved configuration's TOML text (gs::to_toml; RUN/run.toml), 32 hex digits.
-std::string config_digest(const std::string& config_toml);
+// XXH3-128 of a text, 32 hex digits: the form of config_digest. granular-sweep hashes a
+// configuration's identity text (sweep/identity.hpp); the digest of a run.toml's text (the
+// "text form") is what tables and manifests of earlier granular-sweeps hold, and what this
+// analyzer writes for a manifest without per-point digests.
+std::string text_digest(const std::string& text);
 
 // What the row says about the run beside its analysis.
 struct RunFacts {
@@ -105,11 +108,13 @@ enum class Appended { Added, AlreadyPresent };
 
 // Appends `row` (make_row for `layout`) to FILE under an exclusive flock on FILE.lock: reads
 // the table (read_table, check_layout), returns AlreadyPresent when the row's point is there
-// with the same config_digest, throws TableError when it is there with another one, and
+// with the same config_digest or one of `same_configuration` (other digests of the row's
+// configuration: its text forms), throws TableError when it is there with another one, and
 // otherwise writes the old content plus the row to FILE.tmp, fsyncs it, renames it over FILE
 // and fsyncs the directory. The sidecar is written the same way when missing (before the
 // table, so a table never exists without it). Blocks while another process holds the lock.
-Appended append_row(const std::filesystem::path& file, const TableLayout& layout, const Row& row);
+Appended append_row(const std::filesystem::path& file, const TableLayout& layout, const Row& row,
+                    const std::vector<std::string>& same_configuration = {});
 
 // A run's analysis rebuilt from its row: the scalars (with unit, meaning and error) and the
 // tables aggregate() reads (network/fn_by_length, orientation/long and /short,
@@ -127,6 +132,7 @@ struct ManifestPoint {
   std::int64_t index = -1;
   std::uint64_t seed = 0;
   std::string run_id;                      // XXH3-64 of the point's configuration (run.toml)
+  std::string config_digest;               // the point's config_digest ("" in a manifest of an older granular-sweep)
   std::vector<std::string> values;         // one per axis, TOML text
 };
 struct SweepManifest {

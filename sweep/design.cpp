@@ -13,6 +13,8 @@
 
 #include <toml++/toml.h>
 
+#include "checkpoints/run_directory.hpp"
+#include "sweep/identity.hpp"
 
 namespace fs = std::filesystem;
 
@@ -123,6 +125,34 @@ std::vector<std::int64_t> parse_point_list(const std::string& text, std::int64_t
 }
 
 fs::path point_dir(const fs::path& dir, const Point& p) { return dir / "runs" / p.name; }
+
+std::optional<std::string> point_run_toml(const fs::path& run_dir, const Point& p) {
+  const fs::path file = run_dir / ckpt::kRunConfigFile;
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return std::nullopt;
+  std::string text;
+  try {
+    text = read_text(file, "run configuration");
+    if (!(parse_config(text, file.string()) == p.config)) return std::nullopt;
+  } catch (const std::exception&) {
+    return std::nullopt;  // unreadable, or no configuration of this binary: not the point's
+  }
+  return text;
+}
+
+std::string design_digest(const Design& d, const std::function<std::string(const Point&)>& text_of) {
+  // Owned, so that an exception of text_of frees it.
+  const std::unique_ptr<XXH3_state_t, decltype(&XXH3_freeState)> state(XXH3_createState(), &XXH3_freeState);
+  XXH3_state_t* h = state.get();
+  XXH3_128bits_reset(h);
+  for (const Point& p : d.points) {
+    const std::string text = text_of(p);
+    XXH3_128bits_update(h, p.name.data(), p.name.size());
+    XXH3_128bits_update(h, "\n", 1);
+    XXH3_128bits_update(h, text.data(), text.size());
+  }
+  return hex128(XXH3_128bits_digest(h));
+}
 
 namespace {
 
@@ -265,52 +295,63 @@ std::vector<Axis> design_axes(const toml::table& sweep, const std::string& fname
   return axes;
 }
 
-// The points, seed-major, the last axis fastest, each with its resolved configuration; the
-// design digest over every point's name and configuration.
+// Combination c of the axes' values (0 .. product of the axis sizes - 1): the index into each
+// axis' values, the last axis fastest.
+std::vector<std::size_t> combination(const std::vector<Axis>& axes, std::size_t c) {
+  std::vector<std::size_t> value(axes.size());
+  for (std::size_t a = axes.size(); a-- > 0;) {
+    value[a] = c % axes[a].values.size();
+    c /= axes[a].values.size();
+  }
+  return value;
+}
+
+// "delta0.3_mu0.1_seed01": each axis' label and value name, then the seed, zero-padded to
+// `seed_width` digits.
+std::string point_name(const std::vector<Axis>& axes, const Point& p, int seed_width) {
+  std::string name;
+  for (std::size_t a = 0; a < axes.size(); ++a) name += axes[a].label + axes[a].names[p.value[a]] + '_';
+  char sn[32];
+  std::snprintf(sn, sizeof sn, "seed%0*llu", seed_width, static_cast<unsigned long long>(p.seed));
+  return name + sn;
+}
+
+// The point's configuration as TOML text: the base configuration with the point's axis values
+// and its seed as packing.seed.
+std::string point_toml(const toml::table& base, const std::vector<Axis>& axes, const Point& p) {
+  toml::table t = base;
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    // Re-parse the value text: the simplest faithful copy of one TOML value.
+    const toml::table v = toml::parse("v = " + axes[a].values[p.value[a]]);
+    set_key(t, axes[a].key, *v.get("v"));
+  }
+  set_key(t, "packing.seed", toml::value<std::int64_t>(static_cast<std::int64_t>(p.seed)));
+  std::ostringstream os;
+  os << t;
+  return os.str();
+}
+
+// The points, seed-major, the last axis fastest, each with its resolved configuration and its
+// config_digest; the design digest over every point's name and identity.
 void make_points(Design& d, const toml::table& base, const std::string& fname) {
   std::size_t combos = 1;
   for (const Axis& a : d.axes) combos *= a.values.size();
   if (combos * d.seeds.size() > 1000000) throw SweepError(fname + ": the design has more than 10^6 points");
   const std::uint64_t max_seed = *std::max_element(d.seeds.begin(), d.seeds.end());
   const int seed_width = static_cast<int>(std::to_string(max_seed).size());
-  // Owned, so that a point whose configuration is refused (an exception below) frees it.
-  const std::unique_ptr<XXH3_state_t, decltype(&XXH3_freeState)> state(XXH3_createState(), &XXH3_freeState);
-  XXH3_state_t* h = state.get();
-  XXH3_128bits_reset(h);
   for (const std::uint64_t seed : d.seeds)
     for (std::size_t c = 0; c < combos; ++c) {
       Point p;
       p.index = static_cast<std::int64_t>(d.points.size());
       p.seed = seed;
-      p.value.resize(d.axes.size());
-      std::size_t rest = c;
-      for (std::size_t a = d.axes.size(); a-- > 0;) {
-        p.value[a] = rest % d.axes[a].values.size();
-        rest /= d.axes[a].values.size();
-      }
-      toml::table t = base;
-      for (std::size_t a = 0; a < d.axes.size(); ++a) {
-        // Re-parse the value text: the simplest faithful copy of one TOML value.
-        const toml::table v = toml::parse("v = " + d.axes[a].values[p.value[a]]);
-        set_key(t, d.axes[a].key, *v.get("v"));
-        p.name += d.axes[a].label;
-        p.name += d.axes[a].names[p.value[a]];
-        p.name += '_';
-      }
-      set_key(t, "packing.seed", toml::value<std::int64_t>(static_cast<std::int64_t>(seed)));
-      char sn[32];
-      std::snprintf(sn, sizeof sn, "seed%0*llu", seed_width, static_cast<unsigned long long>(seed));
-      p.name += sn;
-      std::ostringstream os;
-      os << t;
-      p.config = parse_config(os.str(), fname + " (point " + std::to_string(p.index) + ", " + p.name + ")");
+      p.value = combination(d.axes, c);
+      p.name = point_name(d.axes, p, seed_width);
+      p.config = parse_config(point_toml(base, d.axes, p), fname + " (point " + std::to_string(p.index) + ", " + p.name + ")");
       p.config_toml = to_toml(p.config);
-      XXH3_128bits_update(h, p.name.data(), p.name.size());
-      XXH3_128bits_update(h, "\n", 1);
-      XXH3_128bits_update(h, p.config_toml.data(), p.config_toml.size());
+      p.config_digest = config_digest(p.config);
       d.points.push_back(std::move(p));
     }
-  d.digest = hex128(XXH3_128bits_digest(h));
+  d.digest = design_digest(d, [](const Point& p) { return identity_text(p.config); });
 }
 
 }  // namespace

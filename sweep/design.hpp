@@ -5,6 +5,8 @@
 // (every point's configuration is validated) before anything is written.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -32,8 +34,9 @@ struct Point {
   std::string name;                 // "delta0.3_mu0.1_seed01": the run directory's name
   std::vector<std::size_t> value;   // index into each axis' values
   std::uint64_t seed = 0;           // packing.seed of this point
-  std::string config_toml;          // the resolved configuration (gs::to_toml)
+  std::string config_toml;          // the resolved configuration (gs::to_toml), its run.toml
   Config config;
+  std::string config_digest;        // of its identity (sweep/identity.hpp), in its results-table row
 };
 
 struct Design {
@@ -46,7 +49,7 @@ struct Design {
   std::vector<Point> points;        // seed-major: every (delta, mu, ...) with the first seed,
                                     // then with the second, ...: a cut-short sweep covers the
                                     // whole design with fewer packings
-  std::string digest;               // XXH3-128 of every point's name and configuration
+  std::string digest;               // design_digest of every point's identity text
 };
 
 // Parses SWEEP.toml. Layout:
@@ -75,5 +78,14 @@ std::vector<std::int64_t> parse_point_list(const std::string& text, std::int64_t
 
 // DIR/runs/NAME
 std::filesystem::path point_dir(const std::filesystem::path& dir, const Point& p);
+
+// The text of RUN/run.toml when it is point p's configuration (it parses to p.config): the text
+// the run was started with. Nothing when there is none or it holds another configuration.
+std::optional<std::string> point_run_toml(const std::filesystem::path& run_dir, const Point& p);
+
+// XXH3-128 over every point's name, "\n" and text_of(point), in point order, 32 hex digits. The
+// design's digest hashes the identity texts; the text form, which manifests of earlier
+// granular-sweeps hold, the points' run.toml texts.
+std::string design_digest(const Design& d, const std::function<std::string(const Point&)>& text_of);
 
 }  // namespace gs::sweep

@@ -84,7 +84,7 @@ PointResult run_point(const Design& d, const Point& p, const fs::path& dir, cons
   const fs::path run = point_dir(dir, p);
   try {
     // The table first: a recorded point is finished even when its run directory is gone.
-    const auto recorded = recorded_points(d, opt.results);
+    const auto recorded = recorded_points(d, dir, opt.results);
     if (const auto it = recorded.find(p.index); it != recorded.end()) {
       r.before = r.after.state = PointState::Recorded;
       r.after.cycles = it->second.cycles;

@@ -57,7 +57,7 @@ std::vector<std::int64_t> unrecorded(const std::vector<std::int64_t>& which,
 }
 
 int print_status(const Design& design, const fs::path& dir, const fs::path& results) {
-  const auto recorded = recorded_points(design, results);
+  const auto recorded = recorded_points(design, dir, results);
   for (const Point& p : design.points) {
     PointStatus s;
     if (const auto it = recorded.find(p.index); it != recorded.end()) {
@@ -192,7 +192,7 @@ int main(int argc, char** argv) {
   try {
     // The table before anything is written: one of another design is refused here, and a
     // sweep whose points are all in it has nothing to do, run directories or not.
-    if (unrecorded(which, recorded_points(design, opt.results)).empty()) {
+    if (unrecorded(which, recorded_points(design, dir, opt.results)).empty()) {
       std::printf("sweep %s: all %zu points are in %s: nothing left to do\n", design.name.c_str(), which.size(),
                   opt.results.string().c_str());
       return 0;

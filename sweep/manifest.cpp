@@ -47,6 +47,14 @@ void write_manifest(const Design& d, const fs::path& file) {
   fs::rename(tmp, file);
 }
 
+// Whether `digest` is the design's digest in its text form (design_digest over the points'
+// run.toml texts): with the run.toml this binary writes for every point, or with the run.toml of
+// each point's run directory where that holds the point's configuration.
+bool is_text_form_digest(const std::string& digest, const Design& d, const fs::path& dir) {
+  if (digest == design_digest(d, [](const Point& p) { return p.config_toml; })) return true;
+  return digest == design_digest(d, [&](const Point& p) { return point_run_toml(point_dir(dir, p), p).value_or(p.config_toml); });
+}
+
 }  // namespace
 
 std::string manifest_json(const Design& d) {
@@ -92,6 +100,7 @@ std::string manifest_json(const Design& d) {
     json::key(w, "seed");
     w.Uint64(p.seed);
     json::field(w, "run_id", run_id_of(p.config_toml));
+    json::field(w, "config_digest", p.config_digest);
     json::key(w, "values");
     w.StartObject();
     for (std::size_t a = 0; a < d.axes.size(); ++a) json::field(w, d.axes[a].key, d.axes[a].values[p.value[a]]);
@@ -111,13 +120,15 @@ void write_or_check_manifest(const Design& d, const fs::path& dir) {
     const std::string key = "\"design_digest\": \"";
     const auto at = old.find(key);
     const std::string digest = at == std::string::npos ? "" : old.substr(at + key.size(), 32);
-    if (digest != d.digest)
+    const bool text_form = digest != d.digest && is_text_form_digest(digest, d, dir);
+    if (digest != d.digest && !text_form)
       throw SweepError(file.string() + ": this directory holds another sweep (design_digest " +
                        (digest.empty() ? std::string("missing") : digest) + ", this design's is " + d.digest +
                        "); choose a new --out, or rerun with the sweep file that made it");
-    // The same design from a granular-sweep that wrote no results layout: granular-analyze
-    // needs it to append rows, so the manifest is written again (same design, same digest).
-    if (old.find("\"results_layout\"") == std::string::npos) write_manifest(d, file);
+    // The same design, recorded without what granular-analyze needs to append rows (the results
+    // layout, the points' digests) or by its text form: written again with this design's digests.
+    if (text_form || old.find("\"results_layout\"") == std::string::npos || old.find("\"config_digest\"") == std::string::npos)
+      write_manifest(d, file);
     return;
   }
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw SweepError(dir.string() + ": exists and is not a directory");

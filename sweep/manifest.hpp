@@ -11,12 +11,14 @@ namespace gs::sweep {
 
 // The manifest's text: the design (file, text, axes, seeds, design digest), the results table's
 // layout (results_layout: axes with key and unit, cycles, branch_samples) and every point
-// (index, name, directory, seed, run_id, values).
+// (index, name, directory, seed, run_id, config_digest, values).
 std::string manifest_json(const Design& d);
 
-// Writes DIR/sweep.json, or checks that an existing one records the same design (digest):
-// a different design in the same DIR throws SweepError. One of the same design without a
-// results_layout is written again.
+// Writes DIR/sweep.json, or checks that an existing one records the same design: its
+// design_digest is this design's, or this design's in the text form (design_digest over the
+// points' run.toml texts: as this binary writes them, or as found in their run directories).
+// Another design in the same DIR throws SweepError. A manifest of the same design in the text
+// form, or without results_layout or the points' config_digest, is written again.
 void write_or_check_manifest(const Design& d, const std::filesystem::path& dir);
 
 }  // namespace gs::sweep

@@ -147,7 +147,7 @@ int run_mpi(const Design& d, const fs::path& dir, const ExecOptions& opt, const 
   std::map<std::int64_t, RecordedRun> recorded;
   if (mpi.rank == 0) {
     try {
-      recorded = recorded_points(d, opt.results);  // a table of another design is refused here
+      recorded = recorded_points(d, dir, opt.results);  // a table of another design is refused here
       // With every point in the table nothing is written: the coordinator says so and stops.
       bool left = false;
       for (const Point& p : d.points)

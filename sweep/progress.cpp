@@ -19,7 +19,7 @@ SweepProgress::SweepProgress(const Design& d, const std::filesystem::path& dir, 
     for (const Point& p : d.points) all.push_back(p.index);
   std::map<std::int64_t, RecordedRun> recorded;
   try {
-    recorded = recorded_points(d, results);
+    recorded = recorded_points(d, dir, results);
   } catch (const std::exception&) {
     // run_point reports it for every point
   }

@@ -44,7 +44,13 @@ analysis::TableLayout table_layout(const Design& d) {
   return l;
 }
 
-std::map<std::int64_t, RecordedRun> recorded_points(const Design& d, const fs::path& table) {
+bool is_point_digest(const std::string& digest, const Point& p, const fs::path& run_dir) {
+  if (digest == p.config_digest || digest == analysis::text_digest(p.config_toml)) return true;
+  const auto run_toml = point_run_toml(run_dir, p);
+  return run_toml && digest == analysis::text_digest(*run_toml);
+}
+
+std::map<std::int64_t, RecordedRun> recorded_points(const Design& d, const fs::path& dir, const fs::path& table) {
   return as_sweep_error([&] {
     const analysis::ResultsTable t = analysis::read_table(table);
     analysis::check_layout(t, table_layout(d));
@@ -52,11 +58,11 @@ std::map<std::int64_t, RecordedRun> recorded_points(const Design& d, const fs::p
     for (const Point& p : d.points) {
       const auto r = t.find(p.name);
       if (!r) continue;
-      const std::string digest = analysis::config_digest(p.config_toml);
-      if (t.cell(*r, "config_digest") != digest)
+      const std::string& recorded = t.cell(*r, "config_digest");
+      if (!is_point_digest(recorded, p, point_dir(dir, p)))
         throw SweepError(table.string() + ":" + std::to_string(t.lines[*r]) + ": point " + p.name +
-                         " is recorded with config_digest " + t.cell(*r, "config_digest") + ", point " +
-                         std::to_string(p.index) + " of " + d.file.string() + " has " + digest +
+                         " is recorded with config_digest " + recorded + ", point " + std::to_string(p.index) +
+                         " of " + d.file.string() + " has " + p.config_digest +
                          ": the table holds another design's run under this name; use another --results FILE");
       RecordedRun rr;
       rr.cycles = std::stoll(t.cell(*r, "cycles"));
@@ -77,10 +83,13 @@ analysis::Appended record_run(const Design& d, const Point& p, const fs::path& d
   f.index = p.index;
   f.seed = p.seed;
   for (std::size_t a = 0; a < d.axes.size(); ++a) f.axis_values.push_back(d.axes[a].values[p.value[a]]);
-  f.config_digest = analysis::config_digest(p.config_toml);
+  f.config_digest = p.config_digest;
   f.producer = kProducer;
+  // A row of the point recorded in a text form is the same run (the run directory's run.toml is
+  // the point's configuration: point_status checked it).
+  const std::vector<std::string> text_forms = {analysis::text_digest(p.config_toml), analysis::text_digest(run.config_toml)};
   return as_sweep_error([&] {
-    return analysis::append_row(table, layout, analysis::finished_run_row(layout, run_dir, f, run, report));
+    return analysis::append_row(table, layout, analysis::finished_run_row(layout, run_dir, f, run, report), text_forms);
   });
 }
 

@@ -25,10 +25,17 @@ struct RecordedRun {
   std::string finish_reason;
 };
 
+// Whether `digest`, a results-table row's config_digest, is point p's: its config_digest, or a
+// text form: XXH3-128 of to_toml(p.config) (the run.toml this binary writes) or of the run.toml
+// in `run_dir` when that holds p's configuration (what an earlier binary wrote).
+bool is_point_digest(const std::string& digest, const Point& p, const std::filesystem::path& run_dir);
+
 // The design's points that the table holds, by index. Throws SweepError (naming the file and
 // line) when the table is not this design's (header), is malformed, or holds one of the
-// design's points with another configuration digest.
-std::map<std::int64_t, RecordedRun> recorded_points(const Design& d, const std::filesystem::path& table);
+// design's points with a config_digest that is not the point's (is_point_digest; the point's
+// run directory under DIR is looked at only for a digest of neither of its own forms).
+std::map<std::int64_t, RecordedRun> recorded_points(const Design& d, const std::filesystem::path& dir,
+                                                    const std::filesystem::path& table);
 
 // Analyses the finished run of point p (its last cycle, the default options) and appends its
 // row. Returns whether the row was added or was there already. Throws SweepError for a table

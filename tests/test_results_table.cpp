@@ -3,8 +3,9 @@
 // aggregate equals aggregate of the runs' own analyses), the atomic append (a second writer
 // waits for the lock, a crash between the temporary and the rename leaves the old table, a
 // point is not added twice, a header of another layout and a malformed row are refused with
-// the file and line), a sweep resumed from its table without its run directories, the Slurm
-// and MPI modes appending concurrently, and the ensemble from the table alone.
+// the file and line), which rows are a design's points (the identity digest, the text forms of
+// their run.toml), a sweep resumed from its table without its run directories, the Slurm and
+// MPI modes appending concurrently, and the ensemble from the table alone.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/file.h>
@@ -28,6 +29,8 @@
 #include "analyzer/output.hpp"
 #include "analyzer/results_table.hpp"
 #include "analyzer/run_data.hpp"
+#include "sweep/design.hpp"
+#include "sweep/results.hpp"
 #include "tests/shell_fixture.hpp"
 
 namespace fs = std::filesystem;
@@ -80,9 +83,9 @@ Row synthetic_row(const TableLayout& layout, const std::string& point, const std
   f.index = 0;
   f.seed = 1;
   f.axis_values = {"0.3"};
-  f.config_digest = config_digest(config);
+  f.config_digest = text_digest(config);
   f.checkpoint = "cycle-0003.h5";
-  f.checkpoint_digest = config_digest("checkpoint");
+  f.checkpoint_digest = text_digest("checkpoint");
   f.cycles = 3;
   f.steps = 1000;
   f.finish_reason = "limit_cycle";
@@ -348,6 +351,10 @@ TEST(ResultsTable, DuplicatePointIsNotAddedTwiceAndAnotherConfigurationIsRefused
   const std::string before = read_text(file);
   EXPECT_EQ(append_row(file, layout, synthetic_row(layout, "a")), Appended::AlreadyPresent);
   EXPECT_EQ(read_text(file), before);
+  // Recorded with another digest of the same configuration (its text form): there already.
+  EXPECT_EQ(append_row(file, layout, synthetic_row(layout, "a", "identity of a"), {text_digest("config")}),
+            Appended::AlreadyPresent);
+  EXPECT_EQ(read_text(file), before);
   try {
     append_row(file, layout, synthetic_row(layout, "b", "another configuration"));
     ADD_FAILURE() << "a point recorded with another config_digest was accepted";
@@ -356,6 +363,85 @@ TEST(ResultsTable, DuplicatePointIsNotAddedTwiceAndAnotherConfigurationIsRefused
     EXPECT_NE(std::string(e.what()).find("config_digest"), std::string::npos) << e.what();
   }
   EXPECT_EQ(read_text(file), before);
+  fs::remove_all(d);
+}
+
+// The run.toml of a granular-sim whose parameter table lacked the key `field` (at its default
+// here): today's text without the key's line.
+std::string without_key(const std::string& toml, const std::string& field) {
+  std::istringstream in(toml);
+  std::string line, out;
+  while (std::getline(in, line))
+    if (line.rfind(field + " = ", 0) != 0) out += line + "\n";
+  return out;
+}
+
+TEST(ResultsTable, RowsAreTheirPointsByTheirIdentityOrTheTextOfTheirRunToml) {
+  namespace sw = gs::sweep;
+  const fs::path d = scratch("identity");
+  const fs::path file = d / "results.csv";
+  const sw::Design design = sw::parse_design(
+      "[sweep]\n[sweep.parameters]\n\"packing.polydispersity\" = [0.1, 0.3, 0.5]\n"
+      "[packing]\ngrains = 60\nwidth = 15.0\nheight = 30.0\n[loading]\nmax_cycles = 3\nmin_cycles = 3\n",
+      d / "design.toml");
+  const TableLayout layout = sw::table_layout(design);
+  const auto row_of = [&](const sw::Point& p, const std::string& digest) {
+    RunFacts f;
+    f.point = p.name;
+    f.index = p.index;
+    f.seed = p.seed;
+    f.axis_values = {design.axes[0].values[p.value[0]]};
+    f.config_digest = digest;
+    f.checkpoint = "cycle-0003.h5";
+    f.checkpoint_digest = text_digest("checkpoint");
+    f.cycles = 3;
+    f.finish_reason = "max_cycles";
+    f.producer = "test";
+    return make_row(layout, f, Report{});
+  };
+  const auto write_run_toml = [&](const sw::Point& p, const std::string& text) {
+    fs::create_directories(sw::point_dir(d, p));
+    std::ofstream(sw::point_dir(d, p) / "run.toml") << text;
+  };
+  const sw::Point &p0 = design.points[0], &p1 = design.points[1], &p2 = design.points[2];
+  // Point 0 by its identity; point 1 by the text of the run.toml this binary writes; point 2 by
+  // the run.toml of a granular-sim that had no packing.max_initial_overlap, which its run
+  // directory holds.
+  const std::string earlier = without_key(p2.config_toml, "max_initial_overlap");
+  ASSERT_NE(earlier, p2.config_toml);
+  ASSERT_EQ(append_row(file, layout, row_of(p0, p0.config_digest)), Appended::Added);
+  ASSERT_EQ(append_row(file, layout, row_of(p1, text_digest(p1.config_toml))), Appended::Added);
+  ASSERT_EQ(append_row(file, layout, row_of(p2, text_digest(earlier))), Appended::Added);
+  write_run_toml(p2, earlier);
+  EXPECT_EQ(sw::recorded_points(design, d, file).size(), 3u);
+  const auto refused = [&](const std::string& why) {
+    try {
+      sw::recorded_points(design, d, file);
+      ADD_FAILURE() << why << ": accepted";
+    } catch (const sw::SweepError& e) {
+      EXPECT_NE(std::string(e.what()).find(file.string() + ":4: point " + p2.name + " is recorded with config_digest"),
+                std::string::npos) << why << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find(p2.config_digest), std::string::npos) << e.what();
+    }
+  };
+  // Without its run directory the earlier text cannot be recomputed: another design's row for
+  // all this binary can tell.
+  fs::remove_all(sw::point_dir(d, p2));
+  refused("the text form of an earlier run.toml without the run directory");
+  // A run.toml of another configuration (other values) in the directory does not make it the point's.
+  const std::string other = without_key(p1.config_toml, "max_initial_overlap");
+  write_run_toml(p2, other);
+  fs::remove(file);
+  ASSERT_EQ(append_row(file, layout, row_of(p0, p0.config_digest)), Appended::Added);
+  ASSERT_EQ(append_row(file, layout, row_of(p1, p1.config_digest)), Appended::Added);
+  ASSERT_EQ(append_row(file, layout, row_of(p2, text_digest(other))), Appended::Added);
+  refused("the text form of another configuration's run.toml");
+  // Nor does the identity of another configuration.
+  fs::remove(file);
+  ASSERT_EQ(append_row(file, layout, row_of(p0, p0.config_digest)), Appended::Added);
+  ASSERT_EQ(append_row(file, layout, row_of(p1, p1.config_digest)), Appended::Added);
+  ASSERT_EQ(append_row(file, layout, row_of(p2, p1.config_digest)), Appended::Added);
+  refused("another point's identity");
   fs::remove_all(d);
 }
 

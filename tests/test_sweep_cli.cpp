@@ -18,6 +18,7 @@
 
 #include "checkpoints/checkpoint.hpp"
 #include "checkpoints/journal.hpp"
+#include "analyzer/results_table.hpp"
 #include "checkpoints/run_directory.hpp"
 #include "tests/shell_fixture.hpp"
 
@@ -33,6 +34,14 @@ std::string sweep_bin() { return std::string(GS_BINARY_DIR) + "/sweep/granular-s
 Result sweep(const std::string& args, const std::string& env = "") { return shell(env + " " + sweep_bin() + " " + args); }
 
 fs::path scratch(const std::string& name) { return gs::test::scratch("sweep-cli", name); }
+
+// point -> config_digest of a results table
+std::map<std::string, std::string> config_digests(const fs::path& table) {
+  const gs::analysis::ResultsTable t = gs::analysis::read_table(table);
+  std::map<std::string, std::string> out;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) out[t.rows[r][0]] = t.cell(r, "config_digest");
+  return out;
+}
 
 // Two points of 60 grains, 3 cycles each: about a second per point.
 fs::path tiny_design(const fs::path& dir) {
@@ -198,7 +207,10 @@ TEST(SweepCli, AnalyzeSweepAppendsMissingRowsAndAggregatesTheTable) {
   EXPECT_NE(first.output.find("2 runs in " + (d / "s" / "results.csv").string() + " (0 rows appended now)"),
             std::string::npos) << first.output;
   EXPECT_TRUE(fs::exists(d / "s" / "analysis" / "ensemble" / "points.csv"));
-  // Without the table the finished runs are analysed and appended, once.
+  // Without the table the finished runs are analysed and appended, once, with the digests the
+  // sweep gives them (the manifest's).
+  const auto by_sweep = config_digests(d / "s" / "results.csv");
+  ASSERT_EQ(by_sweep.size(), 2u);
   fs::remove(d / "s" / "results.csv");
   const Result second = shell(analyze);
   ASSERT_EQ(second.code, 0) << second.output;
@@ -206,6 +218,25 @@ TEST(SweepCli, AnalyzeSweepAppendsMissingRowsAndAggregatesTheTable) {
   const Result third = shell(analyze);
   ASSERT_EQ(third.code, 0) << third.output;
   EXPECT_NE(third.output.find("(0 rows appended now)"), std::string::npos) << third.output;
+  EXPECT_EQ(config_digests(d / "s" / "results.csv"), by_sweep);
+  // A manifest without the points' digests (as granular-sweeps of digests over run.toml texts
+  // wrote it): the rows get the text form of their run.toml, which the sweep takes for its points.
+  std::string manifest = slurp(d / "s" / "sweep.json");
+  for (const auto& [point, digest] : by_sweep) {
+    const std::string field = "\"config_digest\": \"" + digest + "\",";
+    ASSERT_NE(manifest.find(field), std::string::npos) << manifest;
+    manifest.erase(manifest.find(field), field.size());
+  }
+  std::ofstream(d / "s" / "sweep.json") << manifest;
+  fs::remove(d / "s" / "results.csv");
+  const Result fourth = shell(analyze);
+  ASSERT_EQ(fourth.code, 0) << fourth.output;
+  EXPECT_NE(fourth.output.find("(2 rows appended now)"), std::string::npos) << fourth.output;
+  for (const auto& [point, digest] : config_digests(d / "s" / "results.csv"))
+    EXPECT_EQ(digest, gs::analysis::text_digest(slurp(d / "s" / "runs" / point / "run.toml"))) << point;
+  const Result rerun = sweep(design.string() + " --out " + (d / "s").string());
+  EXPECT_EQ(rerun.code, 0) << rerun.output;
+  EXPECT_NE(rerun.output.find("nothing left to do"), std::string::npos) << rerun.output;
   // Not a sweep directory: exit 2 naming it.
   const Result bad = shell(std::string(GS_BINARY_DIR) + "/analyzer/granular-analyze --sweep " + (d / "none").string());
   EXPECT_EQ(bad.code, 2);

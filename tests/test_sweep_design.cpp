@@ -1,13 +1,16 @@
 // The sweep design (sweep/design.hpp): expansion into points with stable names, seed-major
-// order, overrides of any configuration key, the manifest, and bad sweep files refused with a
-// message naming the file and the key.
+// order, overrides of any configuration key, the points' identity digests (sweep/identity.hpp),
+// the manifest, and bad sweep files refused with a message naming the file and the key.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
+#include "analyzer/results_table.hpp"
 #include "sweep/design.hpp"
+#include "sweep/identity.hpp"
 #include "sweep/manifest.hpp"
 
 namespace fs = std::filesystem;
@@ -28,6 +31,25 @@ std::string error_of(const std::string& text) {
     return e.what();
   }
   return "";
+}
+
+// The run.toml of a granular-sim whose parameter table lacked the key `field` (at its default
+// here): today's text without the key's line.
+std::string without_key(const std::string& toml, const std::string& field) {
+  std::istringstream in(toml);
+  std::string line, out;
+  while (std::getline(in, line))
+    if (line.rfind(field + " = ", 0) != 0) out += line + "\n";
+  return out;
+}
+
+std::string slurp(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+void replace_all(std::string& s, const std::string& from, const std::string& to) {
+  for (auto at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
 }
 
 }  // namespace
@@ -66,6 +88,45 @@ TEST(SweepDesign, DigestDependsOnTheDesignOnly) {
   const std::string s = "[sweep]\npackings = 2\n[sweep.parameters]\n\"contact.friction\" = [0.1, 0.5]\n";
   EXPECT_EQ(parse(s).digest, parse("# a comment\n" + s).digest);
   EXPECT_NE(parse(s).digest, parse("[sweep]\npackings = 3\n[sweep.parameters]\n\"contact.friction\" = [0.1, 0.5]\n").digest);
+}
+
+TEST(SweepDesign, IdentityNamesTheKeysThatDifferFromTheirReferenceValues) {
+  const Design d = parse("[sweep]\npackings = 2\n[sweep.parameters]\n\"contact.friction\" = [0.5]\n");
+  EXPECT_EQ(identity_text(gs::Config{}), "");
+  // The base's keys and the point's values, in key order; min_cycles = 3 and seed 1 are the
+  // reference values and left out.
+  EXPECT_EQ(identity_text(d.points[1].config),
+            "contact.friction = 0.5\nloading.max_cycles = 3\npacking.grains = 60\npacking.height = 30.0\n"
+            "packing.seed = 2\npacking.width = 15.0\n");
+  EXPECT_EQ(identity_text(d.points[0].config).find("packing.seed"), std::string::npos);
+  EXPECT_EQ(d.points[1].config_digest, gs::analysis::text_digest(identity_text(d.points[1].config)));
+  EXPECT_EQ(d.points[1].config_digest, config_digest(d.points[1].config));
+  // The same configuration written otherwise (keys in another order, a key at its default): the
+  // same digests.
+  const Design same = parse_design(
+      "[sweep]\npackings = 2\n[sweep.parameters]\n\"contact.friction\" = [0.5]\n"
+      "[loading]\nmin_cycles = 3\nmax_cycles = 3\n[packing]\nmax_initial_overlap = 0.25\nheight = 30.0\nwidth = 15.0\n"
+      "grains = 60\n",
+      "my-sweep.toml");
+  EXPECT_EQ(same.points[1].config_digest, d.points[1].config_digest);
+  EXPECT_EQ(same.digest, d.digest);
+  // A run.toml written before a key existed reads as the same configuration (the key takes its
+  // default): the same digest, though its text, and so its text form, differ.
+  const std::string earlier = without_key(d.points[1].config_toml, "max_initial_overlap");
+  ASSERT_NE(earlier, d.points[1].config_toml);
+  EXPECT_EQ(config_digest(gs::parse_config(earlier, "run.toml")), d.points[1].config_digest);
+  EXPECT_NE(gs::analysis::text_digest(earlier), gs::analysis::text_digest(d.points[1].config_toml));
+  // Another value, even a close one: another digest.
+  const Design other = parse("[sweep]\npackings = 2\n[sweep.parameters]\n\"contact.friction\" = [0.5000001]\n");
+  EXPECT_NE(other.points[1].config_digest, d.points[1].config_digest);
+  EXPECT_NE(other.digest, d.digest);
+}
+
+TEST(SweepDesign, EveryConfigurationKeyHasAReferenceValue) {
+  // A key added to the parameter table without one is identified against its current default,
+  // and a later change of that default would go unseen: add it to kReference
+  // (sweep/identity.cpp) with the default it has.
+  EXPECT_EQ(keys_without_reference(), std::vector<std::string>{});
 }
 
 TEST(SweepDesign, BadFilesNameTheFileAndTheKey) {
@@ -114,5 +175,41 @@ TEST(SweepDesign, ManifestRecordsThePointsAndRefusesAnotherDesign) {
   } catch (const SweepError& e) {
     EXPECT_NE(std::string(e.what()).find("another sweep"), std::string::npos) << e.what();
   }
+  fs::remove_all(dir);
+}
+
+TEST(SweepDesign, ManifestInTheTextFormIsThisDesignAndIsWrittenAgain) {
+  const fs::path dir = fs::temp_directory_path() / ("gs-sweep-manifest-text-" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const Design a = parse("[sweep]\npackings = 2\n");
+  write_or_check_manifest(a, dir);
+  EXPECT_NE(slurp(dir / "sweep.json").find("\"config_digest\": \"" + a.points[1].config_digest + "\""), std::string::npos);
+  // The text form, as a granular-sweep of digests over run.toml texts writes it: the design
+  // digest over the points' run.toml and no point digests.
+  const auto manifest_with = [&](const std::string& digest) {
+    std::string text = manifest_json(a);
+    replace_all(text, a.digest, digest);
+    for (const Point& p : a.points) replace_all(text, "\"config_digest\": \"" + p.config_digest + "\",", "");
+    std::ofstream(dir / "sweep.json") << text;
+  };
+  manifest_with(design_digest(a, [](const Point& p) { return p.config_toml; }));
+  ASSERT_EQ(slurp(dir / "sweep.json").find("config_digest"), std::string::npos);
+  EXPECT_NO_THROW(write_or_check_manifest(a, dir));
+  EXPECT_EQ(slurp(dir / "sweep.json"), manifest_json(a));  // written again with this design's digests
+  // Written when the parameter table had no packing.max_initial_overlap: its run.toml texts are
+  // those of the points' run directories, and without them it cannot be told from another design.
+  const std::string earlier = design_digest(a, [](const Point& p) { return without_key(p.config_toml, "max_initial_overlap"); });
+  manifest_with(earlier);
+  EXPECT_THROW(write_or_check_manifest(a, dir), SweepError);
+  for (const Point& p : a.points) {
+    fs::create_directories(point_dir(dir, p));
+    std::ofstream(point_dir(dir, p) / "run.toml") << without_key(p.config_toml, "max_initial_overlap");
+  }
+  EXPECT_NO_THROW(write_or_check_manifest(a, dir));
+  EXPECT_EQ(slurp(dir / "sweep.json"), manifest_json(a));
+  // A run directory of another configuration does not make it this design's.
+  manifest_with(earlier);
+  std::ofstream(point_dir(dir, a.points[1]) / "run.toml") << without_key(a.points[0].config_toml, "max_initial_overlap");
+  EXPECT_THROW(write_or_check_manifest(a, dir), SweepError);
   fs::remove_all(dir);
 }
