@@ -1,6 +1,7 @@
 // granular-sweep as a user meets it: --help, bad sweep files (exit 2, nothing written), a
 // sweep killed mid-way and rerun (nothing computed twice, the same digests as a sweep that
-// never stopped), the Slurm-array mode, and the MPI mode on 2 ranks when the build has MPI.
+// never stopped), the Slurm-array mode, the MPI mode on 2 ranks when the build has MPI, and the
+// committed results tables recognised as their designs'.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -327,3 +328,36 @@ TEST(SweepCli, AnMpiWorkerKilledMidRunStopsTheSweepAndARerunFinishesItBitIdentic
   fs::remove_all(d);
 }
 #endif
+
+TEST(SweepCli, CommittedTablesAreTheirDesignsAndNothingIsLeftToDo) {
+  // docs/data holds the tables of examples/paper-sweep.toml and examples/sensitivity/*.toml,
+  // made by earlier binaries of other parameter tables: every point is in its table.
+  const fs::path src = GS_SOURCE_DIR;
+  const fs::path d = scratch("committed");
+  std::vector<std::pair<fs::path, fs::path>> designs = {{src / "examples" / "paper-sweep.toml", src / "docs" / "data" / "paper-sweep.csv"}};
+  for (const char* s : {"literal", "rate", "restitution", "size", "strain"})
+    designs.push_back({src / "examples" / "sensitivity" / (std::string(s) + ".toml"),
+                       src / "docs" / "data" / "sensitivity" / (std::string(s) + ".csv")});
+  bool all_recorded = true;
+  for (const auto& [design, table] : designs) {
+    const Result list = sweep(design.string() + " --list");
+    ASSERT_EQ(list.code, 0) << list.output;
+    const Result status = sweep(design.string() + " --out " + (d / "s").string() + " --results " + table.string() + " --status");
+    EXPECT_EQ(status.code, 0) << design << ": " << status.output;
+    std::size_t recorded = 0;
+    for (auto at = status.output.find("finished (table)"); at != std::string::npos; at = status.output.find("finished (table)", at + 1))
+      ++recorded;
+    EXPECT_EQ(std::to_string(recorded) + "\n", list.output) << design << ": " << status.output;
+    all_recorded = all_recorded && status.code == 0 && std::to_string(recorded) + "\n" == list.output;
+  }
+  EXPECT_FALSE(fs::exists(d / "s"));
+  // The command of docs/REPRODUCTION.md: nothing to run, nothing written. Only when --status
+  // found every point, since otherwise it would start the paper's design (hours).
+  ASSERT_TRUE(all_recorded);
+  const Result go_on = sweep(designs[0].first.string() + " --out " + (d / "s").string() + " --results " + designs[0].second.string());
+  EXPECT_EQ(go_on.code, 0) << go_on.output;
+  EXPECT_NE(go_on.output.find("all 270 points are in " + designs[0].second.string() + ": nothing left to do"), std::string::npos)
+      << go_on.output;
+  EXPECT_FALSE(fs::exists(d / "s"));
+  fs::remove_all(d);
+}
