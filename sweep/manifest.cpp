@@ -35,12 +35,12 @@ void results_layout_json(json::PrettyWriter& w, const Design& d) {
   w.EndObject();
 }
 
-void write_manifest(const Design& d, const fs::path& file) {
+void write_manifest(const std::string& text, const fs::path& file) {
   // Unique temporary name: Slurm array tasks may write the same manifest at the same time.
   const fs::path tmp = file.string() + ".tmp-" + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << manifest_json(d);
+    out << text;
     out.flush();
     if (!out) throw std::runtime_error(tmp.string() + ": cannot write");
   }
@@ -57,7 +57,7 @@ bool is_text_form_digest(const std::string& digest, const Design& d, const fs::p
 
 }  // namespace
 
-std::string manifest_json(const Design& d) {
+std::string manifest_json(const Design& d, const fs::path& dir) {
   json::rj::StringBuffer out;
   json::PrettyWriter w(out);
   w.SetIndent(' ', 2);
@@ -99,7 +99,9 @@ std::string manifest_json(const Design& d) {
     json::field(w, "dir", "runs/" + p.name);
     json::key(w, "seed");
     w.Uint64(p.seed);
-    json::field(w, "run_id", run_id_of(p.config_toml));
+    // The run's own: a run started by a granular-sim of another parameter table has the run_id
+    // of its run.toml, which granular-analyze checks the run directory against.
+    json::field(w, "run_id", run_id_of(point_run_toml(point_dir(dir, p), p).value_or(p.config_toml)));
     json::field(w, "config_digest", p.config_digest);
     json::key(w, "values");
     w.StartObject();
@@ -125,15 +127,16 @@ void write_or_check_manifest(const Design& d, const fs::path& dir) {
       throw SweepError(file.string() + ": this directory holds another sweep (design_digest " +
                        (digest.empty() ? std::string("missing") : digest) + ", this design's is " + d.digest +
                        "); choose a new --out, or rerun with the sweep file that made it");
-    // The same design, recorded without what granular-analyze needs to append rows (the results
-    // layout, the points' digests) or by its text form: written again with this design's digests.
+    // The same design, recorded in the text form or without what granular-analyze needs to
+    // append rows (the results layout, the points' digests): written again. Otherwise it stays
+    // as it is, so that a rerun (every Slurm task) does not read every point's run.toml.
     if (text_form || old.find("\"results_layout\"") == std::string::npos || old.find("\"config_digest\"") == std::string::npos)
-      write_manifest(d, file);
+      write_manifest(manifest_json(d, dir), file);
     return;
   }
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw SweepError(dir.string() + ": exists and is not a directory");
   fs::create_directories(dir / "runs");
-  write_manifest(d, file);
+  write_manifest(manifest_json(d, dir), file);
 }
 
 }  // namespace gs::sweep

@@ -9,10 +9,12 @@
 
 namespace gs::sweep {
 
-// The manifest's text: the design (file, text, axes, seeds, design digest), the results table's
-// layout (results_layout: axes with key and unit, cycles, branch_samples) and every point
-// (index, name, directory, seed, run_id, config_digest, values).
-std::string manifest_json(const Design& d);
+// The manifest's text for the sweep directory DIR: the design (file, text, axes, seeds, design
+// digest), the results table's layout (results_layout: axes with key and unit, cycles,
+// branch_samples) and every point (index, name, directory, seed, run_id, config_digest,
+// values). A point's run_id is that of the run.toml in its run directory when that holds the
+// point's configuration, else that of the run.toml this binary writes for it.
+std::string manifest_json(const Design& d, const std::filesystem::path& dir);
 
 // Writes DIR/sweep.json, or checks that an existing one records the same design: its
 // design_digest is this design's, or this design's in the text form (design_digest over the

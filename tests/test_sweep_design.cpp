@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "analyzer/results_table.hpp"
+#include "app/snapshot.hpp"
 #include "sweep/design.hpp"
 #include "sweep/identity.hpp"
 #include "sweep/manifest.hpp"
@@ -187,7 +188,7 @@ TEST(SweepDesign, ManifestInTheTextFormIsThisDesignAndIsWrittenAgain) {
   // The text form, as a granular-sweep of digests over run.toml texts writes it: the design
   // digest over the points' run.toml and no point digests.
   const auto manifest_with = [&](const std::string& digest) {
-    std::string text = manifest_json(a);
+    std::string text = manifest_json(a, dir);
     replace_all(text, a.digest, digest);
     for (const Point& p : a.points) replace_all(text, "\"config_digest\": \"" + p.config_digest + "\",", "");
     std::ofstream(dir / "sweep.json") << text;
@@ -195,7 +196,7 @@ TEST(SweepDesign, ManifestInTheTextFormIsThisDesignAndIsWrittenAgain) {
   manifest_with(design_digest(a, [](const Point& p) { return p.config_toml; }));
   ASSERT_EQ(slurp(dir / "sweep.json").find("config_digest"), std::string::npos);
   EXPECT_NO_THROW(write_or_check_manifest(a, dir));
-  EXPECT_EQ(slurp(dir / "sweep.json"), manifest_json(a));  // written again with this design's digests
+  EXPECT_EQ(slurp(dir / "sweep.json"), manifest_json(a, dir));  // written again with this design's digests
   // Written when the parameter table had no packing.max_initial_overlap: its run.toml texts are
   // those of the points' run directories, and without them it cannot be told from another design.
   const std::string earlier = design_digest(a, [](const Point& p) { return without_key(p.config_toml, "max_initial_overlap"); });
@@ -206,7 +207,11 @@ TEST(SweepDesign, ManifestInTheTextFormIsThisDesignAndIsWrittenAgain) {
     std::ofstream(point_dir(dir, p) / "run.toml") << without_key(p.config_toml, "max_initial_overlap");
   }
   EXPECT_NO_THROW(write_or_check_manifest(a, dir));
-  EXPECT_EQ(slurp(dir / "sweep.json"), manifest_json(a));
+  EXPECT_EQ(slurp(dir / "sweep.json"), manifest_json(a, dir));
+  // The run_id of each point is its run's (docs/CHECKPOINT.md: the digest of its run.toml text).
+  for (const Point& p : a.points)
+    EXPECT_NE(slurp(dir / "sweep.json").find("\"run_id\": \"" + gs::run_id_of(without_key(p.config_toml, "max_initial_overlap")) + "\""),
+              std::string::npos) << p.name;
   // A run directory of another configuration does not make it this design's.
   manifest_with(earlier);
   std::ofstream(point_dir(dir, a.points[1]) / "run.toml") << without_key(a.points[0].config_toml, "max_initial_overlap");
