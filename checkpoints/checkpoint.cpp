@@ -50,14 +50,6 @@ std::string attribute_label(const std::string& where, const std::string& name) {
   return "attribute " + join_path(where, name);
 }
 
-std::string compose_message(const std::string& file, const std::string& object,
-                            const std::string& what) {
-  std::string m = "checkpoint";
-  if (!file.empty()) m += " " + file;
-  if (!object.empty()) m += ": " + object;
-  return m + ": " + what;
-}
-
 const char* type_name(const Column& c) {
   return std::holds_alternative<std::vector<double>>(c) ? "float64" : "int64";
 }
@@ -101,11 +93,6 @@ const T& attribute_as(const Group& g, const std::string& name, const std::string
 
 // -----------------------------------------------------------------------------------------
 // Public value types
-
-CheckpointError::CheckpointError(std::string file, std::string object, const std::string& what)
-    : std::runtime_error(compose_message(file, object, what)),
-      file_(std::move(file)),
-      object_(std::move(object)) {}
 
 const std::vector<double>& Group::doubles(const std::string& name,
                                           const std::string& where) const {

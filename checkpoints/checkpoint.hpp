@@ -6,10 +6,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
-#include <stdexcept>
 #include <string>
 #include <variant>
 #include <vector>
+
+#include "checkpoints/error.hpp"  // CheckpointError, which every operation here throws
 
 namespace gs::ckpt {
 
@@ -55,18 +56,6 @@ struct Checkpoint {
   std::map<std::string, Group> groups;
 
   const Group& group(const std::string& path) const;  // throws naming the file's group
-};
-
-// Every failure names the file and, where known, the dataset or attribute.
-class CheckpointError : public std::runtime_error {
- public:
-  CheckpointError(std::string file, std::string object, const std::string& what);
-  const std::string& file() const { return file_; }
-  const std::string& object() const { return object_; }
-
- private:
-  std::string file_;
-  std::string object_;
 };
 
 // XXH3-128 over a canonical byte stream of every root attribute except state_digest and every

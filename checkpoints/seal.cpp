@@ -13,7 +13,7 @@
 #include <memory>
 #include <vector>
 
-#include "checkpoints/checkpoint.hpp"
+#include "checkpoints/error.hpp"
 
 namespace gs::ckpt {
 namespace {
