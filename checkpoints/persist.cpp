@@ -67,6 +67,10 @@ void write_text_durably(const fs::path& file, const std::string& text) {
   sync_directory(file);
 }
 
+void write_xdmf(const Checkpoint& c, const fs::path& h5, const fs::path& xmf) {
+  write_text_durably(xmf, xdmf_text(c, h5, xmf));
+}
+
 WriteReceipt write_verified(Checkpoint c, const std::filesystem::path& h5) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();

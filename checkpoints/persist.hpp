@@ -1,7 +1,8 @@
 #pragma once
-// Durable writes of the run directory: a text file replaced atomically and durably (the XDMF
-// sidecars, run.toml, the LAMMPS export), and one checkpoint boundary's disk work as one call
-// (the atomic write, the read-back that proves what is on disk verifies, the XDMF sidecar).
+// Durable writes of the run directory: a text file replaced atomically and durably (run.toml,
+// the LAMMPS export, the XDMF sidecars whose text checkpoints/xdmf.hpp renders), and one
+// checkpoint boundary's disk work as one call (the atomic write, the read-back that proves
+// what is on disk verifies, the XDMF sidecar).
 // write_verified owns its copy of the checkpoint and touches nothing else, so the runner runs
 // it on a second thread while the simulation goes on (app/runner.cpp, docs/CHECKPOINT.md
 // "Writing in the background").
@@ -19,6 +20,10 @@ namespace gs::ckpt {
 // untouched; a failure to sync the directory comes after FILE was replaced (the new content is
 // in place, its durability across a power cut unproven).
 void write_text_durably(const std::filesystem::path& file, const std::string& text);
+
+// The XDMF sidecar of the checkpoint `c` stored at `h5` (xdmf_text, checkpoints/xdmf.hpp)
+// written to `xmf` by write_text_durably; throws std::runtime_error naming XMF.
+void write_xdmf(const Checkpoint& c, const std::filesystem::path& h5, const std::filesystem::path& xmf);
 
 struct WriteReceipt {
   std::string digest;          // state_digest of the file as read back

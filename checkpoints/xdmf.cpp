@@ -8,14 +8,7 @@
 //    C x 2 array (i0 j0 i1 j1 ...) that the topology needs.
 #include "checkpoints/xdmf.hpp"
 
-#include "checkpoints/persist.hpp"
-
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <charconv>
-#include <cstring>
 #include <optional>
 #include <sstream>
 
@@ -191,8 +184,8 @@ std::string reference_to(const fs::path& h5, const fs::path& xmf) {
 
 }  // namespace
 
-void write_xdmf(const Checkpoint& c, const fs::path& h5, const fs::path& xmf) {
-  write_text_durably(xmf, render(c, reference_to(h5, xmf)));
+std::string xdmf_text(const Checkpoint& c, const fs::path& h5, const fs::path& xmf) {
+  return render(c, reference_to(h5, xmf));
 }
 
 }  // namespace gs::ckpt

@@ -8,10 +8,11 @@
 
 namespace gs::ckpt {
 
-// Writes XMF next to the HDF5 file `h5` (referenced by its file name, so the pair can be moved
-// together). Describes the groups "state/grains" and, when present, "peak/grains" with
-// "peak/contacts" as two grids. Atomic and durable like the checkpoint (write_text_durably,
-// checkpoints/persist.hpp); throws std::runtime_error naming XMF.
-void write_xdmf(const Checkpoint& c, const std::filesystem::path& h5, const std::filesystem::path& xmf);
+// The XMF text of a sidecar at `xmf` describing the checkpoint `c` stored at `h5`, which it
+// references relative to xmf's directory (so the pair can be moved together). Describes the
+// groups "state/grains" and, when present, "peak/grains" with "peak/contacts" as two grids.
+// Only the text: write_xdmf (checkpoints/persist.hpp) puts it on disk, atomically and durably
+// like the checkpoint it describes.
+std::string xdmf_text(const Checkpoint& c, const std::filesystem::path& h5, const std::filesystem::path& xmf);
 
 }  // namespace gs::ckpt

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "checkpoints/checkpoint.hpp"
+#include "checkpoints/persist.hpp"
 #include "checkpoints/xdmf.hpp"
 
 namespace gs::ckpt {
