@@ -9,6 +9,7 @@
 #include "checkpoints/durable.hpp"
 
 #include "checkpoints/fault.hpp"
+#include "checkpoints/names.hpp"
 #include "checkpoints/seal.hpp"
 
 #include <fcntl.h>
@@ -640,34 +641,32 @@ void read_tree(hid_t group, const std::string& path, Checkpoint& c, const Site& 
 // The checks that make a file ours and of a version this build understands; run before
 // the groups are read so that a foreign file is named as such, not by its first odd dataset.
 void check_format(const std::map<std::string, Attribute>& root, const Site& site) {
-  const auto format = root.find("format");
+  const std::string format_label = attribute_label("/", names::root::format);
+  const auto format = root.find(names::root::format);
   if (format == root.end())
-    site.fail("attribute /format", std::string("missing: not a ") + kFormatName + " file");
+    site.fail(format_label, std::string("missing: not a ") + kFormatName + " file");
   const auto* name = std::get_if<std::string>(&format->second);
   if (!name || *name != kFormatName)
-    site.fail("attribute /format", std::string("expected \"") + kFormatName + "\", found " +
-                                       (name ? "\"" + *name + "\"" : type_name(format->second)));
-  const auto version = root.find("format_version");
-  if (version == root.end()) site.fail("attribute /format_version", "missing");
+    site.fail(format_label, std::string("expected \"") + kFormatName + "\", found " +
+                                (name ? "\"" + *name + "\"" : type_name(format->second)));
+  const std::string version_label = attribute_label("/", names::root::format_version);
+  const auto version = root.find(names::root::format_version);
+  if (version == root.end()) site.fail(version_label, "missing");
   const auto* v = std::get_if<std::int64_t>(&version->second);
-  if (!v) site.fail("attribute /format_version",
-                    std::string("expected int64, found ") + type_name(version->second));
+  if (!v) site.fail(version_label, std::string("expected int64, found ") + type_name(version->second));
   if (*v < 1 || *v > kFormatVersion)
-    site.fail("attribute /format_version",
-              "unsupported format version " + std::to_string(*v) + " (this build reads 1.." +
-                  std::to_string(kFormatVersion) + ")");
+    site.fail(version_label, "unsupported format version " + std::to_string(*v) + " (this build reads 1.." +
+                                 std::to_string(kFormatVersion) + ")");
 }
 
 void check_digest(const Checkpoint& c, const Site& site) {
-  const auto stored = c.root.find("state_digest");
-  if (stored == c.root.end()) site.fail("attribute /state_digest", "missing");
+  const std::string label = attribute_label("/", names::root::state_digest);
+  const auto stored = c.root.find(names::root::state_digest);
+  if (stored == c.root.end()) site.fail(label, "missing");
   const auto* text = std::get_if<std::string>(&stored->second);
-  if (!text) site.fail("attribute /state_digest",
-                       std::string("expected string, found ") + type_name(stored->second));
+  if (!text) site.fail(label, std::string("expected string, found ") + type_name(stored->second));
   const std::string computed = digest(c);
-  if (*text != computed)
-    site.fail("attribute /state_digest",
-              "digest mismatch: stored " + *text + ", computed " + computed);
+  if (*text != computed) site.fail(label, "digest mismatch: stored " + *text + ", computed " + computed);
 }
 
 // A missing or unreadable file is reported by errno, which says more than HDF5's stack.
@@ -684,9 +683,9 @@ void check_readable(const fs::path& path, const Site& site) {
 
 void write_atomic(Checkpoint c, const fs::path& path) {
   const Site site{path.string()};
-  c.root["format"] = std::string(kFormatName);
-  c.root["format_version"] = kFormatVersion;
-  c.root["state_digest"] = digest(c);  // the digest skips state_digest itself
+  c.root[names::root::format] = std::string(kFormatName);
+  c.root[names::root::format_version] = kFormatVersion;
+  c.root[names::root::state_digest] = digest(c);  // the digest skips state_digest itself
 
   fs::path tmp = path;
   tmp += ".tmp";

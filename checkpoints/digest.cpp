@@ -12,6 +12,7 @@
 #include <variant>
 
 #include "checkpoints/checkpoint.hpp"
+#include "checkpoints/names.hpp"
 
 namespace gs::ckpt {
 
@@ -116,7 +117,7 @@ class DigestStream {
 std::string digest(const Checkpoint& c) {
   DigestStream s;
   for (const auto& [name, a] : c.root)
-    if (name != "state_digest") s.attribute(name, a);
+    if (name != names::root::state_digest) s.attribute(name, a);
   for (const auto& [path, g] : c.groups) {
     // Empty groups carry no state; leaving them out keeps the digest of a file equal to the
     // digest of the Checkpoint it was written from, even though HDF5 has to create parent

@@ -1,9 +1,9 @@
 #pragma once
 // The checkpoint schema (docs/CHECKPOINT.md "Schema"): every column and attribute a simulator
-// checkpoint holds, with its type, unit and meaning, in one table. The engine labels what it
-// writes from it (label_units), docs/CHECKPOINT.md's schema tables are this table
-// (tests/test_checkpoint_schema.cpp compares them), and readers of a version-1 file, which
-// carries no units, can look the units up here.
+// checkpoint holds, with its type, unit and meaning, in one table (the names themselves are
+// checkpoints/names.hpp). The engine labels what it writes from it (label_units),
+// docs/CHECKPOINT.md's schema tables are this table (tests/test_units.cpp compares them), and
+// readers of a version-1 file, which carries no units, can look the units up here.
 //
 // Units are UDUNITS-2 strings, as in the configuration's parameter table (docs/CONFIG.md): SI
 // symbols, a space for a product, "/" for a quotient, "^" for a power ("m/s", "kg m", "J/m^3");
