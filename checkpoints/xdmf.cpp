@@ -12,13 +12,34 @@
 #include <optional>
 #include <sstream>
 
+#include "checkpoints/names.hpp"
+
 namespace gs::ckpt {
 namespace {
 
 namespace fs = std::filesystem;
 
-// The pairs of tables drawn: grains as points, contacts between them as segments.
-constexpr const char* kParents[] = {"state", "peak"};
+using names::hdf5_path;
+
+// The pairs of tables drawn: a grains table as points at (x, y), and the contacts between its
+// rows as segments from row i to row j. Each grid is named by its group's path.
+struct Drawn {
+  const char* grains;  // group of the points
+  const char* x;       // their position columns
+  const char* y;
+  const char* contacts;  // group of the segments
+  const char* i;         // their row-index columns into `grains`
+  const char* j;
+};
+
+namespace state = names::state;
+namespace peak = names::peak;
+constexpr Drawn kDrawn[] = {
+    {state::grains::kGroup, state::grains::x, state::grains::y, state::contacts::kGroup, state::contacts::i,
+     state::contacts::j},
+    {peak::grains::kGroup, peak::grains::x, peak::grains::y, peak::contacts::kGroup, peak::contacts::i,
+     peak::contacts::j},
+};
 
 std::string escape_xml(const std::string& s) {
   std::string out;
@@ -56,9 +77,9 @@ std::string data_item(const std::string& h5, const std::string& dataset, const C
 
 // Number of grains when the group can be drawn: x and y present, float64, equal, non-empty.
 // Zero-row grids are left out because the Xdmf2 reader does not accept zero dimensions.
-std::optional<std::size_t> drawable_points(const Group& g) {
-  const auto x = g.columns.find("x");
-  const auto y = g.columns.find("y");
+std::optional<std::size_t> drawable_points(const Group& g, const Drawn& d) {
+  const auto x = g.columns.find(d.x);
+  const auto y = g.columns.find(d.y);
   if (x == g.columns.end() || y == g.columns.end()) return std::nullopt;
   if (!is_double(x->second) || !is_double(y->second)) return std::nullopt;
   const std::size_t n = length(x->second);
@@ -67,9 +88,9 @@ std::optional<std::size_t> drawable_points(const Group& g) {
 }
 
 // Number of contacts when i and j are int64 columns of the same, non-zero length.
-std::optional<std::size_t> drawable_segments(const Group& g) {
-  const auto i = g.columns.find("i");
-  const auto j = g.columns.find("j");
+std::optional<std::size_t> drawable_segments(const Group& g, const Drawn& d) {
+  const auto i = g.columns.find(d.i);
+  const auto j = g.columns.find(d.j);
   if (i == g.columns.end() || j == g.columns.end()) return std::nullopt;
   if (is_double(i->second) || is_double(j->second)) return std::nullopt;
   const std::size_t n = length(i->second);
@@ -87,16 +108,16 @@ void open_grid(std::ostream& out, const std::string& name, const GridContext& ct
   if (ctx.time) out << "      <Time Value=\"" << shortest(*ctx.time) << "\"/>\n";
 }
 
-void geometry(std::ostream& out, const std::string& grains_path, const Group& grains,
-              const GridContext& ctx) {
+void geometry(std::ostream& out, const Drawn& d, const Group& grains, const GridContext& ctx) {
   out << "      <Geometry GeometryType=\"X_Y\">\n"
-      << "        " << data_item(ctx.h5, grains_path + "/x", grains.columns.at("x")) << "\n"
-      << "        " << data_item(ctx.h5, grains_path + "/y", grains.columns.at("y")) << "\n"
+      << "        " << data_item(ctx.h5, hdf5_path(d.grains, d.x), grains.columns.at(d.x)) << "\n"
+      << "        " << data_item(ctx.h5, hdf5_path(d.grains, d.y), grains.columns.at(d.y)) << "\n"
       << "      </Geometry>\n";
 }
 
-// Every column of `g` with `rows` entries, except the ones the grid is built from.
-void attributes(std::ostream& out, const std::string& path, const Group& g, std::size_t rows,
+// Every column of `g`, the group at `path`, with `rows` entries, except the ones the grid is
+// built from.
+void attributes(std::ostream& out, const char* path, const Group& g, std::size_t rows,
                 const char* center, std::initializer_list<const char*> skip,
                 const GridContext& ctx) {
   for (const auto& [name, column] : g.columns) {
@@ -109,43 +130,40 @@ void attributes(std::ostream& out, const std::string& path, const Group& g, std:
     // element (docs/CHECKPOINT.md, "Viewing in ParaView").
     if (const auto unit = g.units.find(name); unit != g.units.end())
       out << "        <Information Name=\"units\" Value=\"" << escape_xml(unit->second) << "\"/>\n";
-    out << "        " << data_item(ctx.h5, path + "/" + name, column) << "\n"
+    out << "        " << data_item(ctx.h5, hdf5_path(path, name), column) << "\n"
         << "      </Attribute>\n";
   }
 }
 
-void grains_grid(std::ostream& out, const std::string& parent, const Group& grains,
-                 std::size_t n, const GridContext& ctx) {
-  const std::string path = "/" + parent + "/grains";
-  open_grid(out, parent + "/grains", ctx);
+void grains_grid(std::ostream& out, const Drawn& d, const Group& grains, std::size_t n, const GridContext& ctx) {
+  open_grid(out, d.grains, ctx);
   out << "      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
       << "\" NodesPerElement=\"1\"/>\n";
-  geometry(out, path, grains, ctx);
-  attributes(out, path, grains, n, "Node", {"x", "y"}, ctx);
+  geometry(out, d, grains, ctx);
+  attributes(out, d.grains, grains, n, "Node", {d.x, d.y}, ctx);
   out << "    </Grid>\n";
 }
 
-void contacts_grid(std::ostream& out, const std::string& parent, const Group& contacts,
-                   std::size_t n, const Group& grains, const GridContext& ctx) {
-  const std::string path = "/" + parent + "/contacts";
-  open_grid(out, parent + "/contacts", ctx);
+void contacts_grid(std::ostream& out, const Drawn& d, const Group& contacts, std::size_t n, const Group& grains,
+                   const GridContext& ctx) {
+  open_grid(out, d.contacts, ctx);
   out << "      <Topology TopologyType=\"Polyline\" NumberOfElements=\"" << n
       << "\" NodesPerElement=\"2\">\n"
       << "        <DataItem ItemType=\"Function\" Function=\"JOIN($0, $1)\" Dimensions=\"" << n
       << " 2\" NumberType=\"Int\" Precision=\"8\">\n"
-      << "          " << data_item(ctx.h5, path + "/i", contacts.columns.at("i")) << "\n"
-      << "          " << data_item(ctx.h5, path + "/j", contacts.columns.at("j")) << "\n"
+      << "          " << data_item(ctx.h5, hdf5_path(d.contacts, d.i), contacts.columns.at(d.i)) << "\n"
+      << "          " << data_item(ctx.h5, hdf5_path(d.contacts, d.j), contacts.columns.at(d.j)) << "\n"
       << "        </DataItem>\n"
       << "      </Topology>\n";
-  geometry(out, "/" + parent + "/grains", grains, ctx);
-  attributes(out, path, contacts, n, "Cell", {"i", "j"}, ctx);
+  geometry(out, d, grains, ctx);
+  attributes(out, d.contacts, contacts, n, "Cell", {d.i, d.j}, ctx);
   out << "    </Grid>\n";
 }
 
 // The checkpoint's time labels every grid, peak included (its own time is /peak/time):
 // one time per file is what lets ParaView play a cycle-*.xmf series in order.
 std::optional<double> time_of(const Checkpoint& c) {
-  const auto t = c.root.find("time");
+  const auto t = c.root.find(names::root::time);
   if (t == c.root.end() || !std::holds_alternative<double>(t->second)) return std::nullopt;
   return std::get<double>(t->second);
 }
@@ -158,17 +176,17 @@ std::string render(const Checkpoint& c, const std::string& h5) {
       << "; open with ParaView's \"XDMF Reader\" (docs/CHECKPOINT.md). -->\n"
       << "<Xdmf Version=\"2.0\">\n"
       << "  <Domain>\n";
-  for (const std::string parent : kParents) {
-    const auto grains = c.groups.find(parent + "/grains");
+  for (const Drawn& d : kDrawn) {
+    const auto grains = c.groups.find(d.grains);
     if (grains == c.groups.end()) continue;
-    const auto n = drawable_points(grains->second);
+    const auto n = drawable_points(grains->second, d);
     if (!n) continue;
     const GridContext ctx{h5, time_of(c)};
-    grains_grid(out, parent, grains->second, *n, ctx);
-    const auto contacts = c.groups.find(parent + "/contacts");
+    grains_grid(out, d, grains->second, *n, ctx);
+    const auto contacts = c.groups.find(d.contacts);
     if (contacts == c.groups.end()) continue;
-    if (const auto m = drawable_segments(contacts->second))
-      contacts_grid(out, parent, contacts->second, *m, grains->second, ctx);
+    if (const auto m = drawable_segments(contacts->second, d))
+      contacts_grid(out, d, contacts->second, *m, grains->second, ctx);
   }
   out << "  </Domain>\n"
       << "</Xdmf>\n";
