@@ -8,6 +8,7 @@
 #endif
 #include <xxhash.h>
 
+#include "checkpoints/names.hpp"
 #include "checkpoints/schema.hpp"
 #include "gs/version.hpp"
 #include "sim/generate.hpp"
@@ -25,6 +26,14 @@ std::string run_id_of(const std::string& config_toml) {
 }
 
 namespace {
+
+// The checkpoint's names (checkpoints/names.hpp), spelled as paths: state::grains::x is the
+// dataset /state/grains/x, peak::sigma_yy the attribute sigma_yy of /peak.
+namespace root = ckpt::names::root;
+namespace state = ckpt::names::state;
+namespace samples = ckpt::names::samples;
+namespace peak = ckpt::names::peak;
+using ckpt::names::hdf5_path;
 
 std::vector<std::int64_t> widen(const std::vector<std::int32_t>& v) { return {v.begin(), v.end()}; }
 
@@ -89,35 +98,61 @@ ckpt::Group samples_group(const std::vector<Sample>& smp) {
     rate.push_back(m.strain_rate);
   }
   ckpt::Group g;
-  g.columns = {{"step", step}, {"phase", phase}, {"time", t}, {"eps_yy", e}, {"sigma_xx", sxx},
-               {"sigma_yy", syy}, {"sigma_xy", sxy}, {"wall_force_bottom", wb}, {"wall_force_top", wt},
-               {"porosity", por}, {"coordination", z}, {"kinetic_energy", ke}, {"strain_rate", rate}};
+  g.columns = {{samples::step, step},
+               {samples::phase, phase},
+               {samples::time, t},
+               {samples::eps_yy, e},
+               {samples::sigma_xx, sxx},
+               {samples::sigma_yy, syy},
+               {samples::sigma_xy, sxy},
+               {samples::wall_force_bottom, wb},
+               {samples::wall_force_top, wt},
+               {samples::porosity, por},
+               {samples::coordination, z},
+               {samples::kinetic_energy, ke},
+               {samples::strain_rate, rate}};
   return g;
 }
 
 // The /peak groups of a cycle's checkpoint (docs/CHECKPOINT.md).
 void add_peak_groups(ckpt::Checkpoint& c, const PeakState& p, double mean_radius) {
   ckpt::Group top;
-  top.attributes = {{"cycle", p.cycle}, {"step", p.step}, {"time", p.time}, {"eps_yy", p.sample.eps_yy},
-                    {"sigma_xx", p.sample.sigma_xx}, {"sigma_yy", p.sample.sigma_yy}, {"sigma_xy", p.sample.sigma_xy},
-                    {"mean_radius", mean_radius}, {"width", p.walls.width},
-                    {"y_bottom", p.walls.y_bottom}, {"y_top", p.walls.y_top}};
+  top.attributes = {{peak::cycle, p.cycle},
+                    {peak::step, p.step},
+                    {peak::time, p.time},
+                    {peak::eps_yy, p.sample.eps_yy},
+                    {peak::sigma_xx, p.sample.sigma_xx},
+                    {peak::sigma_yy, p.sample.sigma_yy},
+                    {peak::sigma_xy, p.sample.sigma_xy},
+                    {peak::mean_radius, mean_radius},
+                    {peak::width, p.walls.width},
+                    {peak::y_bottom, p.walls.y_bottom},
+                    {peak::y_top, p.walls.y_top}};
   ckpt::Group grains;
-  grains.columns = {{"id", p.id}, {"x", p.x}, {"y", p.y}, {"radius", p.radius}};
+  grains.columns = {{peak::grains::id, p.id}, {peak::grains::x, p.x}, {peak::grains::y, p.y},
+                    {peak::grains::radius, p.radius}};
   const PeakState::Contacts& pc = p.contacts;
   ckpt::Group contacts;
-  contacts.columns = {{"i", pc.i}, {"j", pc.j}, {"normal_force", pc.normal_force},
-                      {"tangential_force", pc.tangential_force}, {"overlap", pc.overlap},
-                      {"branch_x", pc.branch_x}, {"branch_y", pc.branch_y}, {"normal_x", pc.normal_x},
-                      {"normal_y", pc.normal_y}};
+  contacts.columns = {{peak::contacts::i, pc.i},
+                      {peak::contacts::j, pc.j},
+                      {peak::contacts::normal_force, pc.normal_force},
+                      {peak::contacts::tangential_force, pc.tangential_force},
+                      {peak::contacts::overlap, pc.overlap},
+                      {peak::contacts::branch_x, pc.branch_x},
+                      {peak::contacts::branch_y, pc.branch_y},
+                      {peak::contacts::normal_x, pc.normal_x},
+                      {peak::contacts::normal_y, pc.normal_y}};
   const PeakState::WallContacts& pw = p.wall_contacts;
   ckpt::Group walls;
-  walls.columns = {{"grain", pw.grain}, {"wall", pw.wall}, {"normal_force", pw.normal_force},
-                   {"tangential_force", pw.tangential_force}, {"overlap", pw.overlap}};
-  c.groups["peak"] = std::move(top);
-  c.groups["peak/grains"] = std::move(grains);
-  c.groups["peak/contacts"] = std::move(contacts);
-  c.groups["peak/wall_contacts"] = std::move(walls);
+  walls.columns = {{peak::wall_contacts::grain, pw.grain},
+                   {peak::wall_contacts::wall, pw.wall},
+                   {peak::wall_contacts::normal_force, pw.normal_force},
+                   {peak::wall_contacts::tangential_force, pw.tangential_force},
+                   {peak::wall_contacts::overlap, pw.overlap}};
+  c.groups[peak::kGroup] = std::move(top);
+  c.groups[peak::grains::kGroup] = std::move(grains);
+  c.groups[peak::contacts::kGroup] = std::move(contacts);
+  c.groups[peak::wall_contacts::kGroup] = std::move(walls);
 }
 
 }  // namespace
@@ -125,49 +160,65 @@ void add_peak_groups(ckpt::Checkpoint& c, const PeakState& p, double mean_radius
 ckpt::Checkpoint make_checkpoint(const System& s, const ProtocolState& p, const CycleRecord& rec,
                                  const RunInfo& info) {
   ckpt::Checkpoint c;
-  c.root = {{"producer", std::string(kProducer)}, {"run_id", info.run_id}, {"cycle", p.cycle},
-            {"step", s.step}, {"time", s.time}, {"config", info.config_toml}};
+  c.root = {{root::producer, std::string(kProducer)}, {root::run_id, info.run_id}, {root::cycle, p.cycle},
+            {root::step, s.step}, {root::time, s.time}, {root::config, info.config_toml}};
   const Grains& g = s.grains;
   ckpt::Group grains;
   const auto v = [](const auto& c) { return to_vector(c); };
-  grains.columns = {{"id", v(g.id)}, {"x", v(g.x)}, {"y", v(g.y)}, {"vx", v(g.vx)}, {"vy", v(g.vy)},
-                    {"omega", v(g.omega)}, {"radius", v(g.radius)}, {"mass", v(g.mass)},
-                    {"inertia", v(g.inertia)}, {"fx", v(g.fx)}, {"fy", v(g.fy)}, {"torque", v(g.torque)},
-                    {"wall_spring_bottom", v(g.wall_spring_bottom)}, {"wall_spring_top", v(g.wall_spring_top)},
-                    {"wall_normal_force_bottom", v(s.wall.fn_bottom)},
-                    {"wall_tangential_force_bottom", v(s.wall.ft_bottom)},
-                    {"wall_overlap_bottom", v(s.wall.overlap_bottom)}, {"wall_normal_force_top", v(s.wall.fn_top)},
-                    {"wall_tangential_force_top", v(s.wall.ft_top)}, {"wall_overlap_top", v(s.wall.overlap_top)}};
+  grains.columns = {{state::grains::id, v(g.id)}, {state::grains::x, v(g.x)}, {state::grains::y, v(g.y)},
+                    {state::grains::vx, v(g.vx)}, {state::grains::vy, v(g.vy)}, {state::grains::omega, v(g.omega)},
+                    {state::grains::radius, v(g.radius)}, {state::grains::mass, v(g.mass)},
+                    {state::grains::inertia, v(g.inertia)}, {state::grains::fx, v(g.fx)},
+                    {state::grains::fy, v(g.fy)}, {state::grains::torque, v(g.torque)},
+                    {state::grains::wall_spring_bottom, v(g.wall_spring_bottom)},
+                    {state::grains::wall_spring_top, v(g.wall_spring_top)},
+                    {state::grains::wall_normal_force_bottom, v(s.wall.fn_bottom)},
+                    {state::grains::wall_tangential_force_bottom, v(s.wall.ft_bottom)},
+                    {state::grains::wall_overlap_bottom, v(s.wall.overlap_bottom)},
+                    {state::grains::wall_normal_force_top, v(s.wall.fn_top)},
+                    {state::grains::wall_tangential_force_top, v(s.wall.ft_top)},
+                    {state::grains::wall_overlap_top, v(s.wall.overlap_top)}};
   const ContactHistory h = contact_history(s);
   ckpt::Group contacts;
-  contacts.columns = {{"i", widen(h.i)}, {"j", widen(h.j)}, {"spring", h.spring}, {"normal_force", h.fn},
-                      {"tangential_force", h.ft}, {"overlap", h.overlap}, {"normal_x", h.nx}, {"normal_y", h.ny}};
+  contacts.columns = {{state::contacts::i, widen(h.i)}, {state::contacts::j, widen(h.j)},
+                      {state::contacts::spring, h.spring}, {state::contacts::normal_force, h.fn},
+                      {state::contacts::tangential_force, h.ft}, {state::contacts::overlap, h.overlap},
+                      {state::contacts::normal_x, h.nx}, {state::contacts::normal_y, h.ny}};
   ckpt::Group walls;
   // Forces the grains exert on the walls [N/m]: the opposite of the walls' forces on the grains
   // (bottom wall: (-ft, fn) on a grain; top wall: (ft, -fn)).
   const WallLoad load = wall_load(s);
-  walls.attributes = {{"width", s.walls.width}, {"y_bottom", s.walls.y_bottom}, {"y_top", s.walls.y_top},
-                      {"v_bottom", s.walls.v_bottom}, {"v_top", s.walls.v_top},
-                      {"force_bottom_x", load.bottom_shear}, {"force_bottom_y", -load.bottom},
-                      {"force_top_x", -load.top_shear}, {"force_top_y", load.top}};
+  walls.attributes = {{state::walls::width, s.walls.width}, {state::walls::y_bottom, s.walls.y_bottom},
+                      {state::walls::y_top, s.walls.y_top}, {state::walls::v_bottom, s.walls.v_bottom},
+                      {state::walls::v_top, s.walls.v_top}, {state::walls::force_bottom_x, load.bottom_shear},
+                      {state::walls::force_bottom_y, -load.bottom}, {state::walls::force_top_x, -load.top_shear},
+                      {state::walls::force_top_y, load.top}};
   ckpt::Group proto;
-  proto.attributes = {{"phase", std::string(phase_name(p.phase))}, {"cycle", p.cycle}, {"phase_step", p.phase_step},
-                      {"step", s.step}, {"time", s.time}, {"dt", s.model.dt}, {"friction", p.friction},
-                      {"mu_now", s.mu}, {"compaction_y_bottom", p.compaction_y_bottom},
-                      {"compaction_y_top", p.compaction_y_top}, {"compaction_speed", p.compaction_speed},
-                      {"approach_done", static_cast<std::int64_t>(p.approach_done)},
-                      {"approach_step", p.approach_step},
-                      {"relax_kinetic0", p.relax_kinetic0}, {"height0", p.height0}, {"center", p.center},
-                      {"strain_rate", p.strain_rate}, {"branch_steps", p.branch_steps},
-                      {"interval", p.interval}, {"interval_start", p.interval_start},
-                      {"interval_steps", p.interval_steps},
-                      {"last_loop_distance", p.last_loop_distance}, {"rng_state", p.rng_state},
-                      {"finish_reason", p.finish_reason}};
-  proto.columns = {{"previous_loop_sigma_yy", p.previous_loop}, {"cycle_loop_area", p.cycle_loop_area},
-                   {"cycle_sigma_yy_peak", p.cycle_sigma_yy_peak},
-                   {"cycle_residual_porosity", p.cycle_residual_porosity}};
-  c.groups = {{"state/grains", grains}, {"state/contacts", contacts}, {"state/walls", walls},
-              {"state/protocol", proto}, {"samples", samples_group(rec.samples)}};
+  proto.attributes = {{state::protocol::phase, std::string(phase_name(p.phase))}, {state::protocol::cycle, p.cycle},
+                      {state::protocol::phase_step, p.phase_step}, {state::protocol::step, s.step},
+                      {state::protocol::time, s.time}, {state::protocol::dt, s.model.dt},
+                      {state::protocol::friction, p.friction}, {state::protocol::mu_now, s.mu},
+                      {state::protocol::compaction_y_bottom, p.compaction_y_bottom},
+                      {state::protocol::compaction_y_top, p.compaction_y_top},
+                      {state::protocol::compaction_speed, p.compaction_speed},
+                      {state::protocol::approach_done, static_cast<std::int64_t>(p.approach_done)},
+                      {state::protocol::approach_step, p.approach_step},
+                      {state::protocol::relax_kinetic0, p.relax_kinetic0}, {state::protocol::height0, p.height0},
+                      {state::protocol::center, p.center}, {state::protocol::strain_rate, p.strain_rate},
+                      {state::protocol::branch_steps, p.branch_steps}, {state::protocol::interval, p.interval},
+                      {state::protocol::interval_start, p.interval_start},
+                      {state::protocol::interval_steps, p.interval_steps},
+                      {state::protocol::last_loop_distance, p.last_loop_distance},
+                      {state::protocol::rng_state, p.rng_state}, {state::protocol::finish_reason, p.finish_reason}};
+  proto.columns = {{state::protocol::previous_loop_sigma_yy, p.previous_loop},
+                   {state::protocol::cycle_loop_area, p.cycle_loop_area},
+                   {state::protocol::cycle_sigma_yy_peak, p.cycle_sigma_yy_peak},
+                   {state::protocol::cycle_residual_porosity, p.cycle_residual_porosity}};
+  c.groups = {{state::grains::kGroup, grains},
+              {state::contacts::kGroup, contacts},
+              {state::walls::kGroup, walls},
+              {state::protocol::kGroup, proto},
+              {samples::kGroup, samples_group(rec.samples)}};
   if (rec.peak) add_peak_groups(c, *rec.peak, s.model.mean_radius);
   ckpt::label_units(c);  // every column and float64 attribute with its unit (checkpoints/schema.cpp)
   return c;
@@ -179,87 +230,89 @@ namespace {
 // into the system instead of being copied, so a large restore holds one copy of the state,
 // not two (docs/PERFORMANCE.md, memory per grain).
 Restored restore_from(const ckpt::Checkpoint& c, bool take, const Config& cfg, const std::string& file) {
-  const ckpt::Group& gg = c.group("state/grains");
-  const std::string gw = "/state/grains";
+  const ckpt::Group& gg = c.group(state::grains::kGroup);
+  const std::string gw = hdf5_path(state::grains::kGroup);
   Grains g;
-  g.id = to_column(gg.integers("id", gw));
-  if (take) give_up(gg.integers("id", gw));
+  g.id = to_column(gg.integers(state::grains::id, gw));
+  if (take) give_up(gg.integers(state::grains::id, gw));
   const std::size_t n = g.id.size();
-  const auto column = [&](const char* name) { return sized_column(gg, take, gw, name, n, gw + "/id", file); };
-  g.x = column("x");
-  g.y = column("y");
-  g.vx = column("vx");
-  g.vy = column("vy");
-  g.omega = column("omega");
-  g.radius = column("radius");
-  g.mass = column("mass");
-  g.inertia = column("inertia");
-  g.fx = column("fx");
-  g.fy = column("fy");
-  g.torque = column("torque");
-  g.wall_spring_bottom = column("wall_spring_bottom");
-  g.wall_spring_top = column("wall_spring_top");
+  const std::string key = hdf5_path(state::grains::kGroup, state::grains::id);  // every column has its rows
+  const auto column = [&](const char* name) { return sized_column(gg, take, gw, name, n, key, file); };
+  g.x = column(state::grains::x);
+  g.y = column(state::grains::y);
+  g.vx = column(state::grains::vx);
+  g.vy = column(state::grains::vy);
+  g.omega = column(state::grains::omega);
+  g.radius = column(state::grains::radius);
+  g.mass = column(state::grains::mass);
+  g.inertia = column(state::grains::inertia);
+  g.fx = column(state::grains::fx);
+  g.fy = column(state::grains::fy);
+  g.torque = column(state::grains::torque);
+  g.wall_spring_bottom = column(state::grains::wall_spring_bottom);
+  g.wall_spring_top = column(state::grains::wall_spring_top);
   WallContacts wall;
-  wall.fn_bottom = column("wall_normal_force_bottom");
-  wall.ft_bottom = column("wall_tangential_force_bottom");
-  wall.overlap_bottom = column("wall_overlap_bottom");
-  wall.fn_top = column("wall_normal_force_top");
-  wall.ft_top = column("wall_tangential_force_top");
-  wall.overlap_top = column("wall_overlap_top");
+  wall.fn_bottom = column(state::grains::wall_normal_force_bottom);
+  wall.ft_bottom = column(state::grains::wall_tangential_force_bottom);
+  wall.overlap_bottom = column(state::grains::wall_overlap_bottom);
+  wall.fn_top = column(state::grains::wall_normal_force_top);
+  wall.ft_top = column(state::grains::wall_tangential_force_top);
+  wall.overlap_top = column(state::grains::wall_overlap_top);
   if (n == 0) throw ckpt::CheckpointError(file, gw, "no grains");
 
-  const ckpt::Group& wg = c.group("state/walls");
-  const std::string ww = "/state/walls";
+  const ckpt::Group& wg = c.group(state::walls::kGroup);
+  const std::string ww = hdf5_path(state::walls::kGroup);
   Walls walls;
-  walls.width = wg.real("width", ww);
-  walls.y_bottom = wg.real("y_bottom", ww);
-  walls.y_top = wg.real("y_top", ww);
-  walls.v_bottom = wg.real("v_bottom", ww);
-  walls.v_top = wg.real("v_top", ww);
+  walls.width = wg.real(state::walls::width, ww);
+  walls.y_bottom = wg.real(state::walls::y_bottom, ww);
+  walls.y_top = wg.real(state::walls::y_top, ww);
+  walls.v_bottom = wg.real(state::walls::v_bottom, ww);
+  walls.v_top = wg.real(state::walls::v_top, ww);
 
-  const ckpt::Group& pg = c.group("state/protocol");
-  const std::string pw = "/state/protocol";
+  const ckpt::Group& pg = c.group(state::protocol::kGroup);
+  const std::string pw = hdf5_path(state::protocol::kGroup);
   ProtocolState p;
   try {
-    p.phase = phase_from_name(pg.text("phase", pw));
+    p.phase = phase_from_name(pg.text(state::protocol::phase, pw));
   } catch (const std::invalid_argument& e) {
-    throw ckpt::CheckpointError(file, pw + "/phase", e.what());
+    throw ckpt::CheckpointError(file, hdf5_path(state::protocol::kGroup, state::protocol::phase), e.what());
   }
-  p.cycle = pg.integer("cycle", pw);
-  p.phase_step = pg.integer("phase_step", pw);
-  p.friction = pg.real("friction", pw);
-  p.compaction_y_bottom = pg.real("compaction_y_bottom", pw);
-  p.compaction_y_top = pg.real("compaction_y_top", pw);
-  p.compaction_speed = pg.real("compaction_speed", pw);
-  p.approach_done = pg.integer("approach_done", pw) != 0;
-  p.approach_step = pg.integer("approach_step", pw);
-  p.relax_kinetic0 = pg.real("relax_kinetic0", pw);
-  p.height0 = pg.real("height0", pw);
-  p.center = pg.real("center", pw);
-  p.strain_rate = pg.real("strain_rate", pw);
-  p.branch_steps = pg.integer("branch_steps", pw);
-  p.interval = pg.integer("interval", pw);
-  p.interval_start = pg.integer("interval_start", pw);
-  p.interval_steps = pg.integer("interval_steps", pw);
+  p.cycle = pg.integer(state::protocol::cycle, pw);
+  p.phase_step = pg.integer(state::protocol::phase_step, pw);
+  p.friction = pg.real(state::protocol::friction, pw);
+  p.compaction_y_bottom = pg.real(state::protocol::compaction_y_bottom, pw);
+  p.compaction_y_top = pg.real(state::protocol::compaction_y_top, pw);
+  p.compaction_speed = pg.real(state::protocol::compaction_speed, pw);
+  p.approach_done = pg.integer(state::protocol::approach_done, pw) != 0;
+  p.approach_step = pg.integer(state::protocol::approach_step, pw);
+  p.relax_kinetic0 = pg.real(state::protocol::relax_kinetic0, pw);
+  p.height0 = pg.real(state::protocol::height0, pw);
+  p.center = pg.real(state::protocol::center, pw);
+  p.strain_rate = pg.real(state::protocol::strain_rate, pw);
+  p.branch_steps = pg.integer(state::protocol::branch_steps, pw);
+  p.interval = pg.integer(state::protocol::interval, pw);
+  p.interval_start = pg.integer(state::protocol::interval_start, pw);
+  p.interval_steps = pg.integer(state::protocol::interval_steps, pw);
   // Format 1 wrote -1 for "no two loops yet", format 2 NaN.
-  p.last_loop_distance = pg.real("last_loop_distance", pw);
+  p.last_loop_distance = pg.real(state::protocol::last_loop_distance, pw);
   if (p.last_loop_distance < 0) p.last_loop_distance = std::numeric_limits<double>::quiet_NaN();
-  p.rng_state = pg.text("rng_state", pw);
-  p.finish_reason = pg.text("finish_reason", pw);
-  p.previous_loop = pg.doubles("previous_loop_sigma_yy", pw);
+  p.rng_state = pg.text(state::protocol::rng_state, pw);
+  p.finish_reason = pg.text(state::protocol::finish_reason, pw);
+  p.previous_loop = pg.doubles(state::protocol::previous_loop_sigma_yy, pw);
   // The per-cycle series of the statistical limit-cycle test; a checkpoint written before
   // they were recorded has none, and the test then counts its window from the resume on.
-  for (auto [name, series] : {std::pair{"cycle_loop_area", &p.cycle_loop_area},
-                              std::pair{"cycle_sigma_yy_peak", &p.cycle_sigma_yy_peak},
-                              std::pair{"cycle_residual_porosity", &p.cycle_residual_porosity}})
+  for (auto [name, series] : {std::pair{state::protocol::cycle_loop_area, &p.cycle_loop_area},
+                              std::pair{state::protocol::cycle_sigma_yy_peak, &p.cycle_sigma_yy_peak},
+                              std::pair{state::protocol::cycle_residual_porosity, &p.cycle_residual_porosity}})
     if (pg.columns.count(name)) *series = pg.doubles(name, pw);
 
   // Masses and inertia are state, not recomputed: the checkpoint is the exact truth.
   const double r_min = *std::min_element(g.radius.begin(), g.radius.end());
   Model model = make_model(cfg, r_min);
-  const double dt = pg.real("dt", pw);
+  const double dt = pg.real(state::protocol::dt, pw);
   if (dt != model.dt)
-    throw ckpt::CheckpointError(file, pw + "/dt", "time step differs from the one run.toml gives");
+    throw ckpt::CheckpointError(file, hdf5_path(state::protocol::kGroup, state::protocol::dt),
+                                "time step differs from the one run.toml gives");
 
   Restored r;
   System& s = r.system;
@@ -267,28 +320,32 @@ Restored restore_from(const ckpt::Checkpoint& c, bool take, const Config& cfg, c
   s.grains = std::move(g);
   s.walls = walls;
   s.wall = std::move(wall);
-  s.mu = pg.real("mu_now", pw);
-  s.step = pg.integer("step", pw);
-  s.time = pg.real("time", pw);
+  s.mu = pg.real(state::protocol::mu_now, pw);
+  s.step = pg.integer(state::protocol::step, pw);
+  s.time = pg.real(state::protocol::time, pw);
   // The contact history first, in its compact form (int32 rows, no normals), with the
   // checkpoint's contact columns given up where the caller allows: the neighbour build below
   // is the restore's peak of memory, and these columns would double its contact part.
-  const ckpt::Group& cg = c.group("state/contacts");
-  const std::string cw = "/state/contacts";
-  const auto& ci = cg.integers("i", cw);
-  const auto& cj = cg.integers("j", cw);
+  const ckpt::Group& cg = c.group(state::contacts::kGroup);
+  const std::string cw = hdf5_path(state::contacts::kGroup);
+  const auto& ci = cg.integers(state::contacts::i, cw);
+  const auto& cj = cg.integers(state::contacts::j, cw);
+  const std::string key_i = hdf5_path(state::contacts::kGroup, state::contacts::i);  // every column has its rows
   const auto contact_column = [&](const char* name) {
-    return moved_column(cg, take, cw, name, ci.size(), cw + "/i", file);
+    return moved_column(cg, take, cw, name, ci.size(), key_i, file);
   };
   ContactHistory h;
-  h.spring = contact_column("spring");
-  h.fn = contact_column("normal_force");
-  h.ft = contact_column("tangential_force");
-  h.overlap = contact_column("overlap");
+  h.spring = contact_column(state::contacts::spring);
+  h.fn = contact_column(state::contacts::normal_force);
+  h.ft = contact_column(state::contacts::tangential_force);
+  h.overlap = contact_column(state::contacts::overlap);
   // The normals are part of the schema (the analyzer reads them) but follow from the
   // positions: checked for length, not loaded (set_history does not use them).
-  for (const char* name : {"normal_x", "normal_y"}) checked_column(cg, cw, name, ci.size(), cw + "/i", file);
-  if (cj.size() != ci.size()) throw ckpt::CheckpointError(file, cw + "/j", "length differs from /state/contacts/i");
+  for (const char* name : {state::contacts::normal_x, state::contacts::normal_y})
+    checked_column(cg, cw, name, ci.size(), key_i, file);
+  if (cj.size() != ci.size())
+    throw ckpt::CheckpointError(file, hdf5_path(state::contacts::kGroup, state::contacts::j),
+                                "length differs from " + key_i);
   h.i.reserve(ci.size());
   h.j.reserve(ci.size());
   for (std::size_t q = 0; q < ci.size(); ++q) {
@@ -299,8 +356,8 @@ Restored restore_from(const ckpt::Checkpoint& c, bool take, const Config& cfg, c
     h.j.push_back(static_cast<std::int32_t>(cj[q]));
   }
   if (take) {
-    for (const char* name : {"i", "j"}) give_up(cg.integers(name, cw));
-    for (const char* name : {"normal_x", "normal_y"}) give_up(cg.doubles(name, cw));
+    for (const char* name : {state::contacts::i, state::contacts::j}) give_up(cg.integers(name, cw));
+    for (const char* name : {state::contacts::normal_x, state::contacts::normal_y}) give_up(cg.doubles(name, cw));
 #if defined(__GLIBC__)
     // The columns just freed may sit inside malloc's heap (its mmap threshold grows with the
     // blocks it frees), which keeps them resident: give those pages back before the build.
@@ -329,23 +386,25 @@ Restored restore(ckpt::Checkpoint&& c, const Config& cfg, const std::string& fil
 }
 
 Packing packing_from_checkpoint(const ckpt::Checkpoint& c, const std::string& file) {
-  const ckpt::Group& gg = c.group("state/grains");
-  const ckpt::Group& wg = c.group("state/walls");
-  const std::string gw = "/state/grains";
+  const ckpt::Group& gg = c.group(state::grains::kGroup);
+  const ckpt::Group& wg = c.group(state::walls::kGroup);
+  const std::string gw = hdf5_path(state::grains::kGroup);
+  const std::string ww = hdf5_path(state::walls::kGroup);
   Packing p;
-  p.grains.id = to_column(gg.integers("id", gw));
+  p.grains.id = to_column(gg.integers(state::grains::id, gw));
   const std::size_t n = p.grains.id.size();
   p.grains.resize(n);
-  for (auto [name, dst] : {std::pair{"x", &p.grains.x}, {"y", &p.grains.y}, {"radius", &p.grains.radius}}) {
-    *dst = sized_doubles(gg, gw, name, n, gw + "/id", file);
+  for (auto [name, dst] : {std::pair{state::grains::x, &p.grains.x}, {state::grains::y, &p.grains.y},
+                          {state::grains::radius, &p.grains.radius}}) {
+    *dst = sized_doubles(gg, gw, name, n, hdf5_path(state::grains::kGroup, state::grains::id), file);
   }
-  p.walls.width = wg.real("width", "/state/walls");
-  p.walls.y_bottom = wg.real("y_bottom", "/state/walls");
-  p.walls.y_top = wg.real("y_top", "/state/walls");
+  p.walls.width = wg.real(state::walls::width, ww);
+  p.walls.y_bottom = wg.real(state::walls::y_bottom, ww);
+  p.walls.y_top = wg.real(state::walls::y_top, ww);
   PackingOrigin& o = p.origin;
   o.file = file;
   o.rows = true;
-  o.box = "the box of /state/walls";
+  o.box = "the box of " + ww;
   o.number.assign(p.grains.id.begin(), p.grains.id.end());
   o.place.resize(n);
   for (std::size_t k = 0; k < n; ++k) o.place[k] = static_cast<std::int64_t>(k);
