@@ -11,6 +11,7 @@
 #include "analyzer/orientation.hpp"
 #include "analyzer/packing.hpp"
 #include "checkpoints/checkpoint.hpp"
+#include "checkpoints/names.hpp"
 #include "checkpoints/run_directory.hpp"
 #include "gs/version.hpp"
 
@@ -97,7 +98,7 @@ Report analyze_run(const RunData& run, const Cycle& chosen, const AnalyzeOptions
   add_clusters(*chosen.peak, report);
   // The input's identity: the analysed checkpoint by its name and verified digest.
   const ckpt::Checkpoint c = ckpt::read(chosen.file);
-  const auto d = c.root.find("state_digest");
+  const auto d = c.root.find(ckpt::names::root::state_digest);
   const std::string digest = d != c.root.end() && std::holds_alternative<std::string>(d->second)
                                  ? std::get<std::string>(d->second) : "";
   report.text("run", "cache_key", analysis_cache_key(ckpt::checkpoint_relative(chosen.file.filename().string()), digest, o));

@@ -32,6 +32,7 @@
 #include "analyzer/run_data.hpp"
 #include "checkpoints/journal.hpp"
 #include "checkpoints/checkpoint.hpp"
+#include "checkpoints/names.hpp"
 #include "checkpoints/run_directory.hpp"
 #include "gs/version.hpp"
 
@@ -177,7 +178,7 @@ std::pair<std::string, std::string> last_checkpoint(const fs::path& run) {
   const auto listed = gs::ckpt::list_checkpoints(run);
   if (listed.empty()) return {};
   const gs::ckpt::Checkpoint c = gs::ckpt::read(listed.back().file);
-  const auto d = c.root.find("state_digest");
+  const auto d = c.root.find(gs::ckpt::names::root::state_digest);
   return {gs::ckpt::checkpoint_relative(listed.back().cycle),
           d == c.root.end() ? "" : std::get<std::string>(d->second)};
 }

@@ -12,6 +12,7 @@
 
 #include "app/config_file.hpp"
 #include "checkpoints/checkpoint.hpp"
+#include "checkpoints/names.hpp"
 #include "checkpoints/json.hpp"
 #include "sim/generate.hpp"
 #include "sim/make_integrator.hpp"
@@ -54,10 +55,11 @@ CompareStart compare_start(const std::string& path) {
   out.source = path;
   if (std::filesystem::path(path).extension() == ".h5") {
     const ckpt::Checkpoint c = ckpt::read(path);
-    const auto cfg_attr = c.root.find("config");
+    const std::string config = ckpt::names::hdf5_path(ckpt::names::root::kGroup, ckpt::names::root::config);
+    const auto cfg_attr = c.root.find(ckpt::names::root::config);
     if (cfg_attr == c.root.end() || !std::holds_alternative<std::string>(cfg_attr->second))
-      throw ckpt::CheckpointError(path, "attribute /config", "missing: the checkpoint does not carry its configuration");
-    Config cfg = parse_config(std::get<std::string>(cfg_attr->second), path + ":/config");
+      throw ckpt::CheckpointError(path, "attribute " + config, "missing: the checkpoint does not carry its configuration");
+    Config cfg = parse_config(std::get<std::string>(cfg_attr->second), path + ":" + config);
     cfg.integrator = Config::Integrator{};  // the start state only; integrators are chosen here
     Restored r = restore(c, cfg, path);
     out.system = std::move(r.system);

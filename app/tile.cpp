@@ -6,6 +6,7 @@
 #include <tuple>
 #include <variant>
 
+#include "checkpoints/names.hpp"
 #include "sim/config.hpp"
 #include "app/snapshot.hpp"
 #include "sim/neighbors.hpp"
@@ -14,7 +15,8 @@ namespace gs {
 
 ckpt::Checkpoint tile_checkpoint(const ckpt::Checkpoint& c, std::int64_t k, const std::string& file) {
   if (k < 1) throw std::invalid_argument("tile: the number of copies must be at least 1, got " + std::to_string(k));
-  Config cfg = parse_config(std::get<std::string>(c.root.at("config")), file + ":/config");
+  const char* config = ckpt::names::root::config;
+  Config cfg = parse_config(std::get<std::string>(c.root.at(config)), file + ":/" + config);
   Restored src = restore(c, cfg, file);
   const System& a = src.system;
   const Grains& ga = a.grains;

@@ -8,6 +8,7 @@
 #include <variant>
 
 #include "checkpoints/checkpoint.hpp"
+#include "checkpoints/names.hpp"
 #include "sim/config.hpp"
 #include "sim/generate.hpp"
 #include "sim/protocol.hpp"
@@ -35,11 +36,13 @@ inline System dense_packing(const std::string& checkpoint, std::int64_t copies) 
     const std::string toml = to_toml(cfg);
     const ckpt::Checkpoint c = make_checkpoint(s, st, CycleRecord{}, RunInfo{toml, run_id_of(toml)});
     const ckpt::Checkpoint t = tile_checkpoint(c, copies, "(made in memory)");
-    return restore(t, parse_config(std::get<std::string>(t.root.at("config")), "(tiled)"), "(tiled)").system;
+    const Config tiled = parse_config(std::get<std::string>(t.root.at(ckpt::names::root::config)), "(tiled)");
+    return restore(t, tiled, "(tiled)").system;
   }
   ckpt::Checkpoint c = ckpt::read(checkpoint);
   if (copies != 1) c = tile_checkpoint(c, copies, checkpoint);
-  const Config cfg = parse_config(std::get<std::string>(c.root.at("config")), checkpoint + ":/config");
+  const char* config = ckpt::names::root::config;
+  const Config cfg = parse_config(std::get<std::string>(c.root.at(config)), checkpoint + ":/" + config);
   return restore(c, cfg, checkpoint).system;
 }
 

@@ -27,6 +27,7 @@
 #include <string>
 
 #include "checkpoints/checkpoint.hpp"
+#include "checkpoints/names.hpp"
 #include "sim/config.hpp"
 #include "sim/generate.hpp"
 #include "sim/kernel.hpp"
@@ -185,7 +186,8 @@ int main(int argc, char** argv) {
   gs::System s;
   try {
     gs::ckpt::Checkpoint c = gs::ckpt::read(checkpoint);
-    const gs::Config cfg = gs::parse_config(std::get<std::string>(c.root.at("config")), checkpoint + ":/config");
+    const char* config = gs::ckpt::names::root::config;
+    const gs::Config cfg = gs::parse_config(std::get<std::string>(c.root.at(config)), checkpoint + ":/" + config);
     s = gs::restore(std::move(c), cfg, checkpoint).system;
     s.mu = friction >= 0.0 ? friction : cfg.contact.friction;
     if (tile > 1) s = tiled(s, tile);
