@@ -187,5 +187,27 @@ TEST_F(LoadRun, ConfigurationWithoutAKeyIsRefused) {
   EXPECT_TRUE(contains(e.what(), "packing.polydispersity")) << e.what();
 }
 
+// Checkpoint names grow past four digits, and cycle-10000.h5 sorts before cycle-9999.h5 by
+// name: a run of 10001 checkpoints is read whole, in cycle order. Every checkpoint is written
+// durably (two fsyncs each, ~10 ms on a disk), so the run is made on tmpfs where there is one.
+TEST(LongRun, CycleTenThousandIsReadAfterCycle9999) {
+  const fs::path base = fs::is_directory("/dev/shm") ? fs::path("/dev/shm") : fs::temp_directory_path();
+  const fs::path run = base / ("gs-analysis-long-run-" + std::to_string(::getpid()));
+  struct Removed {
+    fs::path dir;
+    ~Removed() { fs::remove_all(dir); }
+  } removed{run};
+  fs::remove_all(run);
+  test::write_synthetic_run(run, 10000);
+  const RunData r = load_run(run);
+  ASSERT_EQ(r.cycles.size(), 10001u);
+  EXPECT_EQ(r.cycles[9999].cycle, 9999);
+  EXPECT_EQ(r.cycles[9999].file, run / "checkpoints" / "cycle-9999.h5");
+  EXPECT_EQ(r.cycles[10000].cycle, 10000);
+  EXPECT_EQ(r.cycles[10000].file, run / "checkpoints" / "cycle-10000.h5");
+  ASSERT_TRUE(r.cycles[10000].peak.has_value());
+  EXPECT_EQ(r.cycles[10000].peak->cycle, 10000);
+}
+
 }  // namespace
 }  // namespace gs::analysis
