@@ -1,12 +1,10 @@
 #include "app/snapshot.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <limits>
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
-#include <xxhash.h>
 
 #include "checkpoints/names.hpp"
 #include "checkpoints/schema.hpp"
@@ -17,13 +15,6 @@
 #include "sim/neighbors.hpp"
 
 namespace gs {
-
-std::string run_id_of(const std::string& config_toml) {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx",
-                static_cast<unsigned long long>(XXH3_64bits(config_toml.data(), config_toml.size())));
-  return buf;
-}
 
 namespace {
 

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "checkpoints/checkpoint.hpp"
+#include "checkpoints/run_directory.hpp"
 #include "sim/config.hpp"
 #include "sim/protocol.hpp"
 #include "sim/system.hpp"
@@ -39,6 +40,7 @@ struct Packing;
 Packing packing_from_checkpoint(const ckpt::Checkpoint& c, const std::string& file);
 Packing packing_from_checkpoint(const ckpt::Checkpoint& c, const std::string& file, const Config& cfg);
 
-std::string run_id_of(const std::string& config_toml);
+// The run_id of a resolved configuration, defined with the run directory's other names.
+using ckpt::run_id_of;
 
 }  // namespace gs

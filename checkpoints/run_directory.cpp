@@ -4,6 +4,7 @@
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <xxhash.h>
 
 #include <algorithm>
 #include <chrono>
@@ -16,6 +17,13 @@
 namespace fs = std::filesystem;
 
 namespace gs::ckpt {
+
+std::string run_id_of(const std::string& config_toml) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx",
+                static_cast<unsigned long long>(XXH3_64bits(config_toml.data(), config_toml.size())));
+  return buf;
+}
 
 std::string checkpoint_file_name(std::int64_t cycle) {
   char buf[40];

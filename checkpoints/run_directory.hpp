@@ -9,7 +9,8 @@
 //                                 stale when none is
 //
 // The writer (app/runner.cpp), the analyzer, the sweep and the XDMF writer all name files
-// through this header; nothing else spells these names.
+// through this header; nothing else spells these names. The names inside a checkpoint are
+// checkpoints/names.hpp.
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -23,6 +24,11 @@ inline constexpr const char* kRunConfigFile = "run.toml";
 inline constexpr const char* kJournalFile = "journal.jsonl";
 inline constexpr const char* kCheckpointsDir = "checkpoints";
 inline constexpr const char* kWriterLockFile = "writer.lock";
+
+// The run_id of the run whose resolved configuration (run.toml) is `config_toml`: its XXH3-64
+// as 16 lower-case hex digits. Every checkpoint of the run carries it (root attribute run_id),
+// which tells checkpoints of different runs apart.
+std::string run_id_of(const std::string& config_toml);
 
 // "cycle-0007.h5", "cycle-12345.h5": at least four digits, as many as the number needs.
 std::string checkpoint_file_name(std::int64_t cycle);
