@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "checkpoints/checkpoint.hpp"
+#include "checkpoints/names.hpp"
 #include "app/packing_input.hpp"
 #include "app/runner.hpp"
 #include "app/snapshot.hpp"
@@ -189,7 +190,7 @@ LammpsFiles lammps_export(const System& s, const Config& cfg, const LammpsOption
 
 std::string export_lammps(const std::string& checkpoint, const std::string& dir, const LammpsOptions& o) {
   const ckpt::Checkpoint c = ckpt::read(checkpoint);
-  const auto config = c.root.find("config");
+  const auto config = c.root.find(ckpt::names::root::config);
   if (config == c.root.end() || !std::holds_alternative<std::string>(config->second))
     throw ckpt::CheckpointError(checkpoint, "/config", "missing the run's configuration (root attribute config)");
   const Config cfg = parse_config(std::get<std::string>(config->second), checkpoint + ":/config");

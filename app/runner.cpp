@@ -17,6 +17,7 @@
 #include <system_error>
 
 #include "checkpoints/checkpoint.hpp"
+#include "checkpoints/names.hpp"
 #include "checkpoints/fault.hpp"
 #include "checkpoints/journal.hpp"
 #include "checkpoints/persist.hpp"
@@ -430,7 +431,7 @@ void complete_journal(ckpt::Journal& journal, const std::string& name, const fs:
   if (!named) {
     ckpt::Event a = make_event("checkpoint_adopted");
     a.with("checkpoint", name).with("cycle", r.protocol.cycle).with("step", r.system.step)
-        .with("digest", std::get<std::string>(ckpt::read(file).root.at("state_digest")))
+        .with("digest", std::get<std::string>(ckpt::read(file).root.at(ckpt::names::root::state_digest)))
         .with("note", std::string("written before a crash that lost its journal event"));
     journal.append(a);
   }
@@ -557,7 +558,7 @@ int resume_run(const fs::path& run_dir, const RunOptions& opt) {
     const fs::path& file = newest->file;
     try {
       ckpt::Checkpoint c = ckpt::read(file);
-      const auto id = c.root.find("run_id");
+      const auto id = c.root.find(ckpt::names::root::run_id);
       const std::string* run_id = id == c.root.end() ? nullptr : std::get_if<std::string>(&id->second);
       if (!run_id || *run_id != info.run_id)
         throw ckpt::CheckpointError(file.string(), "/run_id", "belongs to another run (run_id differs from run.toml's)");

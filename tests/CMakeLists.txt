@@ -105,3 +105,8 @@ add_test(NAME paraview.xdmf
          COMMAND ${GS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_paraview.py --sim $<TARGET_FILE:granular-sim>
                  --png ${CMAKE_CURRENT_BINARY_DIR}/paraview-force-chains.png)
 set_tests_properties(paraview.xdmf PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+
+# The layering of the source tree (docs/ARCHITECTURE.md): the engine opens no file and includes
+# nothing above it, the analyzer nothing of the engine, no two units include each other.
+add_test(NAME architecture.layers
+         COMMAND ${GS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_architecture.py --root ${PROJECT_SOURCE_DIR})
