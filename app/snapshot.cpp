@@ -217,40 +217,44 @@ ckpt::Checkpoint make_checkpoint(const System& s, const ProtocolState& p, const 
 
 namespace {
 
-// take: the checkpoint is the caller's to give up (restore(Checkpoint&&)): its columns move
-// into the system instead of being copied, so a large restore holds one copy of the state,
-// not two (docs/PERFORMANCE.md, memory per grain).
-Restored restore_from(const ckpt::Checkpoint& c, bool take, const Config& cfg, const std::string& file) {
+// The grains' columns of /state/grains and their wall contacts.
+struct RestoredGrains {
+  Grains grains;
+  WallContacts wall;
+};
+RestoredGrains restore_grains(const ckpt::Checkpoint& c, bool take, const std::string& file) {
+  RestoredGrains out;
   const ckpt::Group& gg = c.group(state::grains::kGroup);
   const std::string gw = hdf5_path(state::grains::kGroup);
-  Grains g;
-  g.id = to_column(gg.integers(state::grains::id, gw));
+  out.grains.id = to_column(gg.integers(state::grains::id, gw));
   if (take) give_up(gg.integers(state::grains::id, gw));
-  const std::size_t n = g.id.size();
+  const std::size_t n = out.grains.id.size();
   const std::string key = hdf5_path(state::grains::kGroup, state::grains::id);  // every column has its rows
   const auto column = [&](const char* name) { return sized_column(gg, take, gw, name, n, key, file); };
-  g.x = column(state::grains::x);
-  g.y = column(state::grains::y);
-  g.vx = column(state::grains::vx);
-  g.vy = column(state::grains::vy);
-  g.omega = column(state::grains::omega);
-  g.radius = column(state::grains::radius);
-  g.mass = column(state::grains::mass);
-  g.inertia = column(state::grains::inertia);
-  g.fx = column(state::grains::fx);
-  g.fy = column(state::grains::fy);
-  g.torque = column(state::grains::torque);
-  g.wall_spring_bottom = column(state::grains::wall_spring_bottom);
-  g.wall_spring_top = column(state::grains::wall_spring_top);
-  WallContacts wall;
-  wall.fn_bottom = column(state::grains::wall_normal_force_bottom);
-  wall.ft_bottom = column(state::grains::wall_tangential_force_bottom);
-  wall.overlap_bottom = column(state::grains::wall_overlap_bottom);
-  wall.fn_top = column(state::grains::wall_normal_force_top);
-  wall.ft_top = column(state::grains::wall_tangential_force_top);
-  wall.overlap_top = column(state::grains::wall_overlap_top);
+  out.grains.x = column(state::grains::x);
+  out.grains.y = column(state::grains::y);
+  out.grains.vx = column(state::grains::vx);
+  out.grains.vy = column(state::grains::vy);
+  out.grains.omega = column(state::grains::omega);
+  out.grains.radius = column(state::grains::radius);
+  out.grains.mass = column(state::grains::mass);
+  out.grains.inertia = column(state::grains::inertia);
+  out.grains.fx = column(state::grains::fx);
+  out.grains.fy = column(state::grains::fy);
+  out.grains.torque = column(state::grains::torque);
+  out.grains.wall_spring_bottom = column(state::grains::wall_spring_bottom);
+  out.grains.wall_spring_top = column(state::grains::wall_spring_top);
+  out.wall.fn_bottom = column(state::grains::wall_normal_force_bottom);
+  out.wall.ft_bottom = column(state::grains::wall_tangential_force_bottom);
+  out.wall.overlap_bottom = column(state::grains::wall_overlap_bottom);
+  out.wall.fn_top = column(state::grains::wall_normal_force_top);
+  out.wall.ft_top = column(state::grains::wall_tangential_force_top);
+  out.wall.overlap_top = column(state::grains::wall_overlap_top);
   if (n == 0) throw ckpt::CheckpointError(file, gw, "no grains");
+  return out;
+}
 
+Walls restore_walls(const ckpt::Checkpoint& c) {
   const ckpt::Group& wg = c.group(state::walls::kGroup);
   const std::string ww = hdf5_path(state::walls::kGroup);
   Walls walls;
@@ -259,7 +263,10 @@ Restored restore_from(const ckpt::Checkpoint& c, bool take, const Config& cfg, c
   walls.y_top = wg.real(state::walls::y_top, ww);
   walls.v_bottom = wg.real(state::walls::v_bottom, ww);
   walls.v_top = wg.real(state::walls::v_top, ww);
+  return walls;
+}
 
+ProtocolState restore_protocol_state(const ckpt::Checkpoint& c, const std::string& file) {
   const ckpt::Group& pg = c.group(state::protocol::kGroup);
   const std::string pw = hdf5_path(state::protocol::kGroup);
   ProtocolState p;
@@ -296,27 +303,12 @@ Restored restore_from(const ckpt::Checkpoint& c, bool take, const Config& cfg, c
                               std::pair{state::protocol::cycle_sigma_yy_peak, &p.cycle_sigma_yy_peak},
                               std::pair{state::protocol::cycle_residual_porosity, &p.cycle_residual_porosity}})
     if (pg.columns.count(name)) *series = pg.doubles(name, pw);
+  return p;
+}
 
-  // Masses and inertia are state, not recomputed: the checkpoint is the exact truth.
-  const double r_min = *std::min_element(g.radius.begin(), g.radius.end());
-  Model model = make_model(cfg, r_min);
-  const double dt = pg.real(state::protocol::dt, pw);
-  if (dt != model.dt)
-    throw ckpt::CheckpointError(file, hdf5_path(state::protocol::kGroup, state::protocol::dt),
-                                "time step differs from the one run.toml gives");
-
-  Restored r;
-  System& s = r.system;
-  s.model = model;
-  s.grains = std::move(g);
-  s.walls = walls;
-  s.wall = std::move(wall);
-  s.mu = pg.real(state::protocol::mu_now, pw);
-  s.step = pg.integer(state::protocol::step, pw);
-  s.time = pg.real(state::protocol::time, pw);
-  // The contact history first, in its compact form (int32 rows, no normals), with the
-  // checkpoint's contact columns given up where the caller allows: the neighbour build below
-  // is the restore's peak of memory, and these columns would double its contact part.
+// The contact history of /state/contacts in its compact form (int32 rows, no normals), the
+// pairs checked to be sorted pairs i < j < n.
+ContactHistory restore_contact_history(const ckpt::Checkpoint& c, bool take, std::size_t n, const std::string& file) {
   const ckpt::Group& cg = c.group(state::contacts::kGroup);
   const std::string cw = hdf5_path(state::contacts::kGroup);
   const auto& ci = cg.integers(state::contacts::i, cw);
@@ -355,6 +347,40 @@ Restored restore_from(const ckpt::Checkpoint& c, bool take, const Config& cfg, c
     malloc_trim(0);
 #endif
   }
+  return h;
+}
+
+// take: the checkpoint is the caller's to give up (restore(Checkpoint&&)): its columns move
+// into the system instead of being copied, so a large restore holds one copy of the state,
+// not two (docs/PERFORMANCE.md, memory per grain).
+Restored restore_from(const ckpt::Checkpoint& c, bool take, const Config& cfg, const std::string& file) {
+  RestoredGrains g = restore_grains(c, take, file);
+  const Walls walls = restore_walls(c);
+  ProtocolState p = restore_protocol_state(c, file);
+  const ckpt::Group& pg = c.group(state::protocol::kGroup);
+  const std::string pw = hdf5_path(state::protocol::kGroup);
+  // Masses and inertia are state, not recomputed: the checkpoint is the exact truth.
+  const double r_min = *std::min_element(g.grains.radius.begin(), g.grains.radius.end());
+  Model model = make_model(cfg, r_min);
+  const double dt = pg.real(state::protocol::dt, pw);
+  if (dt != model.dt)
+    throw ckpt::CheckpointError(file, hdf5_path(state::protocol::kGroup, state::protocol::dt),
+                                "time step differs from the one run.toml gives");
+  Restored r;
+  System& s = r.system;
+  s.model = model;
+  const std::size_t n = g.grains.size();
+  s.grains = std::move(g.grains);
+  s.walls = walls;
+  s.wall = std::move(g.wall);
+  s.mu = pg.real(state::protocol::mu_now, pw);
+  s.step = pg.integer(state::protocol::step, pw);
+  s.time = pg.real(state::protocol::time, pw);
+  // The contact history before the neighbour build, with the checkpoint's contact columns
+  // given up where the caller allows: the build is the restore's peak of memory, and these
+  // columns would double its contact part.
+  const ContactHistory h = restore_contact_history(c, take, n, file);
+  const std::string cw = hdf5_path(state::contacts::kGroup);
   build_neighbors(s);
   try {
     set_history(s, h);

@@ -12,7 +12,7 @@ endif()
 # transitions as events (checkpoints/event.hpp, a header-only value type) and leaves every
 # file to the application (app/). tests/test_architecture.py checks both.
 add_library(gs_engine STATIC
-  column.cpp system.cpp verlet.cpp kicks.cpp kernel_variant.cpp neighbors.cpp forces.cpp model.cpp measure.cpp generate.cpp
+  column.cpp system.cpp verlet.cpp kicks.cpp kernel.cpp neighbors.cpp forces.cpp model.cpp measure.cpp generate.cpp
   protocol.cpp stationarity.cpp integrator.cpp make_integrator.cpp)
 target_link_libraries(gs_engine PUBLIC gs_config Eigen3::Eigen)
 # The step loop's kernels: std::sqrt without errno (the result is the same correctly rounded

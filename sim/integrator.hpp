@@ -1,6 +1,6 @@
 #pragma once
 // Integrators: what advances a System by one time step. Velocity Verlet (gs::advance,
-// sim/system.cpp) is the production integrator; the SUNDIALS adaptive steppers
+// sim/verlet.cpp) is the production integrator; the SUNDIALS adaptive steppers
 // (sim/sundials_integrators.hpp) advance the same system, with the same contact law in rate
 // form, as error-controlled references that validate it (docs/INTEGRATORS.md).
 //

@@ -54,7 +54,7 @@ std::string cpu_flags();
 
 namespace detail {
 // The index of the running variant (KernelVariant), set at load time from GS_KERNEL_VARIANT
-// and the CPU (sim/kernel_variant.cpp) and by select_kernel_variant.
+// and the CPU (sim/kernel.cpp) and by select_kernel_variant.
 extern int kernel_index;
 }  // namespace detail
 

@@ -1,6 +1,6 @@
 #pragma once
 // Velocity Verlet's per-grain passes over grains [k0, k1), on the raw arrays (the step loop's
-// phases call them tile by tile: sim/system.cpp, sim/forces.cpp). Compiled once per x86-64
+// phases call them tile by tile: sim/verlet.cpp, sim/forces.cpp). Compiled once per x86-64
 // level (sim/kernel.hpp), the same bits in each.
 #include <cstddef>
 

@@ -139,7 +139,7 @@ void build_neighbors(System& s) {
   }
 
   s.pairs = std::move(next);
-  s.plan = make_step_plan(s, tile_grains());
+  install_step_plan(s, make_step_plan(s, tile_grains()));
   s.x_ref = gr.x;
   s.y_ref = gr.y;
   s.skin_watch.bound = 0;  // its speed stays: the grains are as fast as before the rebuild
@@ -148,29 +148,24 @@ void build_neighbors(System& s) {
   ++s.rebuilds;
 }
 
-StepPlan make_step_plan(System& s, std::size_t tile) {
-  settle_wall_records(s);  // indexed by the candidates this plan replaces
-  const PairList& pl = s.pairs;
-  Grains& gr = s.grains;
-  const std::size_t n = gr.size(), m = pl.size();
-  // Grain rows are int32 and the shared-pair entries 2k + 1 (StepPlan::cross).
-  if (n >= (std::size_t{1} << 30))
-    throw std::invalid_argument("the step plan takes fewer than 2^30 grains, not " + std::to_string(n));
-  StepPlan plan;
-  plan.tile = std::max<std::size_t>(1, tile);
-  const std::size_t tiles = n == 0 ? 0 : (n + plan.tile - 1) / plan.tile;
-  const auto tile_of = [&](std::int32_t k) { return static_cast<std::size_t>(k) / plan.tile; };
+namespace {
 
-  // Pairs by tile of i: the list is sorted by i, so each tile's pairs are one range.
+std::size_t tile_of(const StepPlan& plan, std::int32_t k) { return static_cast<std::size_t>(k) / plan.tile; }
+
+// Pairs by tile of i: the list is sorted by i, so each tile's pairs are one range.
+void plan_pair_ranges(StepPlan& plan, const PairList& pl, std::size_t tiles) {
   plan.pair_start.assign(tiles + 1, 0);
-  for (std::size_t p = 0; p < m; ++p) ++plan.pair_start[tile_of(pl.i[p]) + 1];
+  for (std::size_t p = 0; p < pl.size(); ++p) ++plan.pair_start[tile_of(plan, pl.i[p]) + 1];
   std::partial_sum(plan.pair_start.begin(), plan.pair_start.end(), plan.pair_start.begin());
+}
 
-  // Each grain's pairs inside its tile: first those in which it is j (entry 2q + 1, q the
-  // pair's offset in the tile's range), then its own run as i (entry 2q), both in pair order.
+// Each grain's pairs inside its tile: first those in which it is j (entry 2q + 1, q the
+// pair's offset in the tile's range), then its own run as i (entry 2q), both in pair order.
+void plan_own_entries(StepPlan& plan, const PairList& pl, std::size_t n, std::size_t tiles) {
+  const std::size_t m = pl.size();
   plan.own_start.assign(n + 1, 0);
   for (std::size_t p = 0; p < m; ++p)
-    if (tile_of(pl.i[p]) == tile_of(pl.j[p])) {
+    if (tile_of(plan, pl.i[p]) == tile_of(plan, pl.j[p])) {
       ++plan.own_start[static_cast<std::size_t>(pl.i[p]) + 1];
       ++plan.own_start[static_cast<std::size_t>(pl.j[p]) + 1];
     }
@@ -187,8 +182,8 @@ StepPlan make_step_plan(System& s, std::size_t tile) {
     // each grain's entries j-side first.
     using Entry = typename std::decay_t<decltype(own)>::value_type;
     for (std::size_t p = 0; p < m; ++p) {
-      const std::size_t t = tile_of(pl.i[p]);
-      if (t != tile_of(pl.j[p])) continue;
+      const std::size_t t = tile_of(plan, pl.i[p]);
+      if (t != tile_of(plan, pl.j[p])) continue;
       const std::int32_t q = static_cast<std::int32_t>(p) - plan.pair_start[t];
       own[static_cast<std::size_t>(at[static_cast<std::size_t>(pl.j[p])]++)] = static_cast<Entry>(2 * q + 1);
       own[static_cast<std::size_t>(at[static_cast<std::size_t>(pl.i[p])]++)] = static_cast<Entry>(2 * q);
@@ -198,14 +193,18 @@ StepPlan make_step_plan(System& s, std::size_t tile) {
     fill_own(plan.own16);
   else
     fill_own(plan.own);
+}
 
-  // Cross pairs (j in a later tile than i), listed for both tiles (2k: the tile's grain k is
-  // the pair's i; 2k + 1: it is j), by grain and, for each grain, in pair order.
+// Cross pairs (j in a later tile than i), listed for both tiles (2k: the tile's grain k is
+// the pair's i; 2k + 1: it is j) in pair order, each with its slot in System::cross_force and
+// its offset in its i's tile; and the first tile whose phase A computes a pair of each tile.
+void plan_cross_entries(StepPlan& plan, const PairList& pl, std::size_t tiles) {
+  const std::size_t m = pl.size();
   plan.cross_start.assign(tiles + 1, 0);
   for (std::size_t p = 0; p < m; ++p)
-    if (tile_of(pl.i[p]) != tile_of(pl.j[p])) {
-      ++plan.cross_start[tile_of(pl.i[p]) + 1];
-      ++plan.cross_start[tile_of(pl.j[p]) + 1];
+    if (tile_of(plan, pl.i[p]) != tile_of(plan, pl.j[p])) {
+      ++plan.cross_start[tile_of(plan, pl.i[p]) + 1];
+      ++plan.cross_start[tile_of(plan, pl.j[p]) + 1];
     }
   std::partial_sum(plan.cross_start.begin(), plan.cross_start.end(), plan.cross_start.begin());
   plan.cross.resize(static_cast<std::size_t>(plan.cross_start.back()));
@@ -216,56 +215,92 @@ StepPlan make_step_plan(System& s, std::size_t tile) {
   plan.first_a.resize(tiles);
   std::iota(plan.first_a.begin(), plan.first_a.end(), 0);
   for (std::size_t p = 0; p < m; ++p)
-    if (tile_of(pl.i[p]) != tile_of(pl.j[p])) {
-      const auto ei = static_cast<std::size_t>(fill[tile_of(pl.i[p])]++);
-      const auto ej = static_cast<std::size_t>(fill[tile_of(pl.j[p])]++);
+    if (tile_of(plan, pl.i[p]) != tile_of(plan, pl.j[p])) {
+      const std::size_t ti = tile_of(plan, pl.i[p]), tj = tile_of(plan, pl.j[p]);
+      const auto ei = static_cast<std::size_t>(fill[ti]++);
+      const auto ej = static_cast<std::size_t>(fill[tj]++);
       plan.cross[ei] = 2 * pl.i[p];
       plan.cross[ej] = 2 * pl.j[p] + 1;
       plan.cross_slot[ei] = plan.cross_slot[ej] = slot++;
-      plan.cross_q.push_back(static_cast<std::int32_t>(p) - plan.pair_start[tile_of(pl.i[p])]);
-      ++plan.cross_slot_start[tile_of(pl.i[p]) + 1];
-      auto& first = plan.first_a[tile_of(pl.j[p])];
-      first = std::min(first, static_cast<std::int32_t>(tile_of(pl.i[p])));
+      plan.cross_q.push_back(static_cast<std::int32_t>(p) - plan.pair_start[ti]);
+      ++plan.cross_slot_start[ti + 1];
+      auto& first = plan.first_a[tj];
+      first = std::min(first, static_cast<std::int32_t>(ti));
     }
   std::partial_sum(plan.cross_slot_start.begin(), plan.cross_slot_start.end(), plan.cross_slot_start.begin());
-  // Each tile's entries by grain (stable: pair order within a grain, the order of its sum), so
-  // that phase B walks the tile's grain rows forwards.
-  {
-    std::vector<std::pair<std::int32_t, std::int32_t>> entries;
-    for (std::size_t t = 0; t < tiles; ++t) {
-      const auto b = static_cast<std::size_t>(plan.cross_start[t]);
-      const auto e = static_cast<std::size_t>(plan.cross_start[t + 1]);
-      entries.clear();
-      for (std::size_t q = b; q < e; ++q) entries.emplace_back(plan.cross[q], plan.cross_slot[q]);
-      const auto by_grain = [](const auto& x, const auto& y) { return (x.first >> 1) < (y.first >> 1); };
-      std::stable_sort(entries.begin(), entries.end(), by_grain);
-      for (std::size_t q = b; q < e; ++q) std::tie(plan.cross[q], plan.cross_slot[q]) = entries[q - b];
-    }
-  }
-  s.cross_force.assign(3 * static_cast<std::size_t>(slot), 0.0);
+}
 
-  // Wall candidates: grains within one skin of a wall. Until the next rebuild no grain moves
-  // more than skin/2 and no wall more than skin/2 (advance's criterion), so no other grain
-  // can touch a wall; their wall contacts are cleared here (overlap 0: no contact).
+// Each tile's cross entries by grain (stable: pair order within a grain, the order of its
+// sum), so that phase B walks the tile's grain rows forwards.
+void sort_cross_entries_by_grain(StepPlan& plan, std::size_t tiles) {
+  std::vector<std::pair<std::int32_t, std::int32_t>> entries;
+  for (std::size_t t = 0; t < tiles; ++t) {
+    const auto b = static_cast<std::size_t>(plan.cross_start[t]);
+    const auto e = static_cast<std::size_t>(plan.cross_start[t + 1]);
+    entries.clear();
+    for (std::size_t q = b; q < e; ++q) entries.emplace_back(plan.cross[q], plan.cross_slot[q]);
+    const auto by_grain = [](const auto& x, const auto& y) { return (x.first >> 1) < (y.first >> 1); };
+    std::stable_sort(entries.begin(), entries.end(), by_grain);
+    for (std::size_t q = b; q < e; ++q) std::tie(plan.cross[q], plan.cross_slot[q]) = entries[q - b];
+  }
+}
+
+// Wall candidates: grains within one skin of a wall. Until the next rebuild no grain moves
+// more than skin/2 and no wall more than skin/2 (advance's criterion), so no other grain can
+// touch a wall.
+void plan_wall_candidates(StepPlan& plan, const System& s, std::size_t tiles) {
+  const Grains& gr = s.grains;
   const double skin = s.model.skin;
-  WallContacts& wc = s.wall;
-  for (auto* v : {&wc.fn_bottom, &wc.ft_bottom, &wc.overlap_bottom, &wc.fn_top, &wc.ft_top, &wc.overlap_top})
-    if (v->size() != n) v->assign(n, 0.0);
   plan.wall_start.assign(tiles + 1, 0);
-  for (std::size_t k = 0; k < n; ++k) {
+  for (std::size_t k = 0; k < gr.size(); ++k) {
     const double r = gr.radius[k];
-    const bool near = gr.y[k] - s.walls.y_bottom - r < skin || s.walls.y_top - gr.y[k] - r < skin;
-    if (near) {
+    if (gr.y[k] - s.walls.y_bottom - r < skin || s.walls.y_top - gr.y[k] - r < skin) {
       plan.wall_grains.push_back(static_cast<std::int32_t>(k));
       ++plan.wall_start[k / plan.tile + 1];
-    } else {
-      wc.fn_bottom[k] = wc.ft_bottom[k] = wc.overlap_bottom[k] = 0.0;
-      wc.fn_top[k] = wc.ft_top[k] = wc.overlap_top[k] = 0.0;
-      gr.wall_spring_bottom[k] = gr.wall_spring_top[k] = 0.0;
     }
   }
   std::partial_sum(plan.wall_start.begin(), plan.wall_start.end(), plan.wall_start.begin());
+}
+
+}  // namespace
+
+StepPlan make_step_plan(const System& s, std::size_t tile) {
+  const std::size_t n = s.grains.size();
+  // Grain rows are int32 and the shared-pair entries 2k + 1 (StepPlan::cross).
+  if (n >= (std::size_t{1} << 30))
+    throw std::invalid_argument("the step plan takes fewer than 2^30 grains, not " + std::to_string(n));
+  StepPlan plan;
+  plan.tile = std::max<std::size_t>(1, tile);
+  const std::size_t tiles = n == 0 ? 0 : (n + plan.tile - 1) / plan.tile;
+  plan_pair_ranges(plan, s.pairs, tiles);
+  plan_own_entries(plan, s.pairs, n, tiles);
+  plan_cross_entries(plan, s.pairs, tiles);
+  sort_cross_entries_by_grain(plan, tiles);
+  plan_wall_candidates(plan, s, tiles);
   return plan;
+}
+
+void install_step_plan(System& s, StepPlan plan) {
+  settle_wall_records(s);  // indexed by the candidates this plan replaces
+  s.plan = std::move(plan);
+  s.cross_force.assign(3 * s.plan.cross_q.size(), 0.0);
+  // Grains that are no candidates touch no wall: their wall contacts are cleared (overlap 0).
+  Grains& gr = s.grains;
+  WallContacts& wc = s.wall;
+  const std::size_t n = gr.size();
+  for (auto* v : {&wc.fn_bottom, &wc.ft_bottom, &wc.overlap_bottom, &wc.fn_top, &wc.ft_top, &wc.overlap_top})
+    if (v->size() != n) v->assign(n, 0.0);
+  std::size_t next = 0;  // the candidates ascend
+  const Column<std::int32_t>& cand = s.plan.wall_grains;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (next < cand.size() && static_cast<std::size_t>(cand[next]) == k) {
+      ++next;
+      continue;
+    }
+    wc.fn_bottom[k] = wc.ft_bottom[k] = wc.overlap_bottom[k] = 0.0;
+    wc.fn_top[k] = wc.ft_top[k] = wc.overlap_top[k] = 0.0;
+    gr.wall_spring_bottom[k] = gr.wall_spring_top[k] = 0.0;
+  }
 }
 
 std::size_t& tile_grains() {

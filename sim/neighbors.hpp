@@ -18,8 +18,12 @@ bool needs_rebuild(const System& s);
 bool skin_after_drift(System& s, unsigned flags);
 bool walls_moved(const System& s);
 // The step plan of the current list for tiles of `tile` grains (build_neighbors calls it with
-// tile_grains()); also clears the wall contacts of grains that are not wall candidates.
-StepPlan make_step_plan(System& s, std::size_t tile);
+// tile_grains()): a function of the pair list, the grains and the walls.
+StepPlan make_step_plan(const System& s, std::size_t tile);
+// s steps by `plan` from now on: live wall records are written back first (they are indexed
+// by the candidates the plan replaces), the shared pairs' slots are sized, and the wall
+// contacts of grains that are not wall candidates are cleared.
+void install_step_plan(System& s, StepPlan plan);
 // Grains per tile of the step plan (default 1024). Tests lower it so that small systems
 // exercise the tiled scatter; results depend on it (the order of sums), not on threads.
 std::size_t& tile_grains();

@@ -154,85 +154,78 @@ BoundaryReport Protocol::advance(System& s, const std::function<void(const Progr
   return branch(s, progress);
 }
 
-BoundaryReport Protocol::compact(System& s, const std::function<void(const Progress&)>& progress) {
-  const double dt = s.model.dt;
-  const std::int64_t check = cfg_.safety.check_interval;
+Protocol::CompactionGaps Protocol::compaction_gaps(const System& s) const {
   // Porosity depends on the wall gap alone, so the length of compaction is known up front:
   // the walls stop at the first step with gap < H* = A_grains / ((1 - psi) W). They close fast
   // through the dilute approach, while the gap exceeds H_a (porosity approach_porosity), then
   // at compaction.wall_speed through the final compaction near jamming.
   const double solid = (1.0 - porosity(s)) * s.walls.width * s.walls.gap();
-  const double psi = cfg_.compaction.target_porosity;
-  const double target_gap = solid / ((1.0 - psi) * s.walls.width);
-  const double approach_gap = std::max(target_gap, solid / ((1.0 - cfg_.compaction.approach_porosity) * s.walls.width));
-  const double v_final = cfg_.compaction.wall_speed;
-  // Steps left, for the progress fraction and the sampling interval.
-  const auto steps_left = [&](double gap) {
-    double t = 0.0;
-    if (!st_.approach_done) t += std::max(0.0, gap - approach_gap) / (2.0 * st_.compaction_speed);
-    t += std::max(0.0, std::min(gap, approach_gap) - target_gap) / (2.0 * v_final);
-    return t / dt;
-  };
-  const double planned = std::max(1.0, steps_left(s.walls.gap()));
+  const double target = solid / ((1.0 - cfg_.compaction.target_porosity) * s.walls.width);
+  const double approach = std::max(target, solid / ((1.0 - cfg_.compaction.approach_porosity) * s.walls.width));
+  return {target, approach};
+}
+
+double Protocol::compaction_steps_left(const CompactionGaps& gaps, double gap, double dt) const {
+  double t = 0.0;
+  if (!st_.approach_done) t += std::max(0.0, gap - gaps.approach) / (2.0 * st_.compaction_speed);
+  t += std::max(0.0, std::min(gap, gaps.approach) - gaps.target) / (2.0 * cfg_.compaction.wall_speed);
+  return t / dt;
+}
+
+void Protocol::close_walls(System& s, const CompactionGaps& gaps, const std::function<void(const Progress&)>& progress) {
+  const double dt = s.model.dt;
+  const std::int64_t check = cfg_.safety.check_interval;
+  const double planned = std::max(1.0, compaction_steps_left(gaps, s.walls.gap(), dt));
   const std::int64_t every = std::max<std::int64_t>(1, static_cast<std::int64_t>(planned) / 200);
-  const auto report = [&](double fraction) {
-    if (progress) progress({st_.phase, 0, s.step, 0.0, record_.samples.empty() ? 0.0 : record_.samples.back().sigma_yy, fraction});
-  };
-
-  if (st_.phase == Phase::Compaction) {
-    s.mu = cfg_.compaction.friction;
-    if (st_.phase_step == 0 && !st_.approach_done) sample(s);
-    // porosity < psi  <=>  gap < H*: compare the gap, not a fresh O(N) porosity, every step.
-    std::int64_t taken = 0;
-    std::vector<WallTarget> batch;
-    while (s.walls.gap() >= target_gap) {
-      if (!st_.approach_done && s.walls.gap() < approach_gap) {
-        // The approach ends: the final stage starts from where the walls are now.
-        st_.approach_done = true;
-        st_.approach_step = s.step;
-        st_.compaction_y_bottom = s.walls.y_bottom;
-        st_.compaction_y_top = s.walls.y_top;
-        st_.compaction_speed = v_final;
-        st_.phase_step = 0;
-      }
-      // The walls' path is prescribed, so the steps up to the next sample, health check, end of
-      // the approach or end of compaction are known before they are taken: one batch. Step by
-      // step this is the loop "while gap >= H*: [switch at H_a], step, sample every `every`,
-      // check every `check`", with the gap after each step that of its target.
-      batch.clear();
-      for (std::int64_t ps = st_.phase_step;;) {
-        const double shift = st_.compaction_speed * dt * static_cast<double>(++ps);
-        const WallTarget w{st_.compaction_y_bottom + shift, st_.compaction_y_top - shift};
-        batch.push_back(w);
-        const auto m = static_cast<std::int64_t>(batch.size());
-        const double gap = w.y_top - w.y_bottom;  // Walls::gap() once the step ends there
-        if ((taken + m) % every == 0 || (s.step + m) % check == 0 || gap < target_gap ||
-            (!st_.approach_done && gap < approach_gap))
-          break;
-      }
-      steps(s, batch);
-      st_.phase_step += static_cast<std::int64_t>(batch.size());
-      taken += static_cast<std::int64_t>(batch.size());
-      if (taken % every == 0) {
-        sample(s);
-        report(1.0 - steps_left(s.walls.gap()) / planned);
-      }
-      if (s.step % check == 0) check_health(s);
+  s.mu = cfg_.compaction.friction;
+  if (st_.phase_step == 0 && !st_.approach_done) sample(s);
+  // porosity < psi  <=>  gap < H*: compare the gap, not a fresh O(N) porosity, every step.
+  std::int64_t taken = 0;
+  std::vector<WallTarget> batch;
+  while (s.walls.gap() >= gaps.target) {
+    if (!st_.approach_done && s.walls.gap() < gaps.approach) {
+      // The approach ends: the final stage starts from where the walls are now.
+      st_.approach_done = true;
+      st_.approach_step = s.step;
+      st_.compaction_y_bottom = s.walls.y_bottom;
+      st_.compaction_y_top = s.walls.y_top;
+      st_.compaction_speed = cfg_.compaction.wall_speed;
+      st_.phase_step = 0;
     }
-    sample(s);
-    st_.phase = Phase::Relaxation;
-    st_.phase_step = 0;
-    st_.relax_kinetic0 = kinetic_energy(s);
+    // The walls' path is prescribed, so the steps up to the next sample, health check, end of
+    // the approach or end of compaction are known before they are taken: one batch. Step by
+    // step this is the loop "while gap >= H*: [switch at H_a], step, sample every `every`,
+    // check every `check`", with the gap after each step that of its target.
+    batch.clear();
+    for (std::int64_t ps = st_.phase_step;;) {
+      const double shift = st_.compaction_speed * dt * static_cast<double>(++ps);
+      const WallTarget w{st_.compaction_y_bottom + shift, st_.compaction_y_top - shift};
+      batch.push_back(w);
+      const auto m = static_cast<std::int64_t>(batch.size());
+      const double gap = w.y_top - w.y_bottom;  // Walls::gap() once the step ends there
+      if ((taken + m) % every == 0 || (s.step + m) % check == 0 || gap < gaps.target ||
+          (!st_.approach_done && gap < gaps.approach))
+        break;
+    }
+    steps(s, batch);
+    st_.phase_step += static_cast<std::int64_t>(batch.size());
+    taken += static_cast<std::int64_t>(batch.size());
+    if (taken % every == 0) {
+      sample(s);
+      report_compaction(s, progress, 1.0 - compaction_steps_left(gaps, s.walls.gap(), dt) / planned);
+    }
+    if (s.step % check == 0) check_health(s);
   }
-  ckpt::Event approach = make_event("compaction_approach_done");
-  approach.with("step", st_.approach_step)
-      .with("approach_speed", cfg_.compaction.approach_speed)
-      .with("approach_porosity", cfg_.compaction.approach_porosity)
-      .with("wall_speed", cfg_.compaction.wall_speed);
-  ckpt::Event walls_stopped = make_event("compaction_walls_stopped");
-  walls_stopped.with("step", s.step).with("porosity", porosity(s)).with("kinetic_energy", st_.relax_kinetic0);
+  sample(s);
+  st_.phase = Phase::Relaxation;
+  st_.phase_step = 0;
+  st_.relax_kinetic0 = kinetic_energy(s);
+}
 
-  // Relaxation: walls at rest until the kinetic energy has dropped by the configured factor.
+void Protocol::relax(System& s, const std::function<void(const Progress&)>& progress) {
+  // Walls at rest until the kinetic energy has dropped by the configured factor.
+  const double dt = s.model.dt;
+  const std::int64_t check = cfg_.safety.check_interval;
   const double yb = s.walls.y_bottom, yt = s.walls.y_top;
   const std::int64_t max_steps = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(cfg_.compaction.relax_max_time / dt)));
   const std::int64_t relax_every = std::max<std::int64_t>(1, max_steps / 100);
@@ -248,12 +241,51 @@ BoundaryReport Protocol::compact(System& s, const std::function<void(const Progr
     if (s.step % check == 0) check_health(s);
     if (st_.phase_step % relax_every == 0) {
       sample(s);
-      report(static_cast<double>(st_.phase_step) / static_cast<double>(max_steps));
+      report_compaction(s, progress, static_cast<double>(st_.phase_step) / static_cast<double>(max_steps));
       if (record_.samples.back().kinetic_energy <= ke_stop) break;
     }
   }
   check_health(s);
   sample(s);
+}
+
+void Protocol::report_compaction(const System& s, const std::function<void(const Progress&)>& progress,
+                                 double fraction) const {
+  if (progress) progress({st_.phase, 0, s.step, 0.0, record_.samples.empty() ? 0.0 : record_.samples.back().sigma_yy, fraction});
+}
+
+void Protocol::start_cycles(const System& s, ckpt::Event& done) {
+  // Strain is measured from this height (Sec. II).
+  st_.height0 = s.walls.gap();
+  st_.center = 0.5 * (s.walls.y_bottom + s.walls.y_top);
+  // The constant rate of P_ref, a whole number of steps per sample (the rate of the first
+  // interval of every branch is set from its first sample: steer_interval).
+  st_.strain_rate = strain_rate_for(cfg_);
+  const std::int64_t S = cfg_.loading.samples_per_branch;
+  const double steps_needed = cfg_.loading.max_strain / (st_.strain_rate * s.model.dt);
+  st_.branch_steps = S * std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(steps_needed / static_cast<double>(S))));
+  st_.phase = Phase::Loading;
+  st_.phase_step = 0;
+  st_.cycle = 0;
+  done.with("strain_rate", st_.strain_rate)
+      .with("wall_speed", wall_speed())
+      .with("branch_steps", st_.branch_steps)
+      .with("rate_control", cfg_.loading.rate_control)
+      .with("dt", s.model.dt);
+}
+
+BoundaryReport Protocol::compact(System& s, const std::function<void(const Progress&)>& progress) {
+  const CompactionGaps gaps = compaction_gaps(s);
+  if (st_.phase == Phase::Compaction) close_walls(s, gaps, progress);
+  ckpt::Event approach = make_event("compaction_approach_done");
+  approach.with("step", st_.approach_step)
+      .with("approach_speed", cfg_.compaction.approach_speed)
+      .with("approach_porosity", cfg_.compaction.approach_porosity)
+      .with("wall_speed", cfg_.compaction.wall_speed);
+  ckpt::Event walls_stopped = make_event("compaction_walls_stopped");
+  walls_stopped.with("step", s.step).with("porosity", porosity(s)).with("kinetic_energy", st_.relax_kinetic0);
+
+  relax(s, progress);
 
   ckpt::Event done = make_event("compaction_done");
   done.with("step", s.step)
@@ -265,24 +297,7 @@ BoundaryReport Protocol::compact(System& s, const std::function<void(const Progr
       .with("kinetic_energy", kinetic_energy(s))
       .with("sigma_yy", record_.samples.back().sigma_yy)
       .with("height0", s.walls.gap());
-
-  // Cycling starts here: strain is measured from this height (Sec. II).
-  st_.height0 = s.walls.gap();
-  st_.center = 0.5 * (s.walls.y_bottom + s.walls.y_top);
-  // The constant rate of P_ref, a whole number of steps per sample (the rate of the first
-  // interval of every branch is set from its first sample: steer_interval).
-  st_.strain_rate = strain_rate_for(cfg_);
-  const std::int64_t S = cfg_.loading.samples_per_branch;
-  const double steps_needed = cfg_.loading.max_strain / (st_.strain_rate * dt);
-  st_.branch_steps = S * std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(steps_needed / static_cast<double>(S))));
-  st_.phase = Phase::Loading;
-  st_.phase_step = 0;
-  st_.cycle = 0;
-  done.with("strain_rate", st_.strain_rate)
-      .with("wall_speed", wall_speed())
-      .with("branch_steps", st_.branch_steps)
-      .with("rate_control", cfg_.loading.rate_control)
-      .with("dt", dt);
+  start_cycles(s, done);
   BoundaryReport r{Boundary::CompactionDone, {}, false};
   if (st_.approach_step >= 0) r.events.push_back(approach);
   r.events.push_back(walls_stopped);

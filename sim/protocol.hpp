@@ -146,7 +146,22 @@ class Protocol {
   void steps(System& s, std::span<const WallTarget> targets);  // a batch (advance_steps)
   // SUNDIALS runs: an "integrator_stats" event for the interval since the last one.
   void add_integrator_stats(BoundaryReport& r, const System& s);
+  // Compaction and relaxation (Sec. II), then the set-up of the cycles.
   BoundaryReport compact(System& s, const std::function<void(const Progress&)>& progress);
+  // The wall gaps at which the approach ends (H_a) and compaction ends (H*) [m].
+  struct CompactionGaps {
+    double target, approach;
+  };
+  CompactionGaps compaction_gaps(const System& s) const;
+  // Steps left until the walls stop, from gap `gap` at time step dt.
+  double compaction_steps_left(const CompactionGaps& gaps, double gap, double dt) const;
+  // The walls close (fast through the approach, then at compaction.wall_speed) until gap < H*.
+  void close_walls(System& s, const CompactionGaps& gaps, const std::function<void(const Progress&)>& progress);
+  // The walls at rest until the kinetic energy has dropped or relax_max_time has passed.
+  void relax(System& s, const std::function<void(const Progress&)>& progress);
+  void report_compaction(const System& s, const std::function<void(const Progress&)>& progress, double fraction) const;
+  // H0, the centre and the strain rate of the cycles; their figures into `done`.
+  void start_cycles(const System& s, ckpt::Event& done);
   BoundaryReport branch(System& s, const std::function<void(const Progress&)>& progress);
   void sample(System& s);
   // The strain rate of the next sample interval from the last sample, rounded to a whole

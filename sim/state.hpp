@@ -24,10 +24,15 @@ struct Grains {
   Column<double> wall_spring_bottom, wall_spring_top;
 
   std::size_t size() const { return x.size(); }
-  void resize(std::size_t n);
+  // n rows; new rows are zero.
+  void resize(std::size_t n) {
+    id.resize(n);
+    for (auto* v : {&x, &y, &vx, &vy, &omega, &radius, &mass, &inertia, &fx, &fy, &torque, &wall_spring_bottom,
+                    &wall_spring_top})
+      v->resize(n, 0.0);
+  }
 };
 
-// The two flat walls bounding the box in y. Their motion is prescribed by the protocol.
 // Periodic minimum image of a separation along x (width W), for |dx| < W: the pair kernel's
 // expression, the one every caller uses so that all agree to the bit.
 inline double periodic_dx(double dx, double W) {
@@ -36,6 +41,7 @@ inline double periodic_dx(double dx, double W) {
   return dx < -hw ? dx + W : dx;
 }
 
+// The two flat walls bounding the box in y. Their motion is prescribed by the protocol.
 struct Walls {
   double width = 0;                // periodic length in x, W [m]
   double y_bottom = 0, y_top = 0;  // [m]

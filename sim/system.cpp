@@ -1,4 +1,4 @@
-// The system's own upkeep: the grains' columns, the wall records, the thread count.
+// The system's own upkeep: the wall records and the thread count.
 #include "sim/system.hpp"
 
 #include <array>
@@ -7,13 +7,6 @@
 #endif
 
 namespace gs {
-
-void Grains::resize(std::size_t n) {
-  id.resize(n);
-  for (auto* v : {&x, &y, &vx, &vy, &omega, &radius, &mass, &inertia, &fx, &fy, &torque,
-                  &wall_spring_bottom, &wall_spring_top})
-    v->resize(n, 0.0);
-}
 
 namespace {
 

@@ -91,7 +91,7 @@ struct WallContacts {
 // their rows (at 1e6 grains, eight cache misses per candidate and step). The records are the
 // state only inside the step loop: verlet_forces packs them from the per-grain arrays
 // (Grains::wall_spring_*, WallContacts) when they are not live, and writes them back after any
-// step but one inside a batch (Finish::KickDrift); make_step_plan writes them back before it
+// step but one inside a batch (Finish::KickDrift); install_step_plan writes them back before it
 // changes the candidates. Everything outside the step loop reads and writes the per-grain
 // arrays only.
 struct alignas(64) WallRecord {

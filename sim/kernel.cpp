@@ -1,14 +1,14 @@
 // Which version of the kernels runs (sim/kernel.hpp): GS_KERNEL_VARIANT, else the best the CPU
 // and the build have; chosen once, before main, so a bad request stops a program before it
 // reads or writes anything.
+#include "sim/kernel.hpp"
+
 #include <cerrno>  // program_invocation_short_name (glibc)
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 #include <string>
-
-#include "sim/kernel.hpp"
 
 #if defined(__x86_64__)
 #include <cpuid.h>
