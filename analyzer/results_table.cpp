@@ -21,6 +21,7 @@
 #include "checkpoints/durable.hpp"
 #include "checkpoints/fault.hpp"
 #include "checkpoints/journal.hpp"
+#include "checkpoints/json.hpp"
 #include "checkpoints/run_directory.hpp"
 #include "gs/version.hpp"
 
@@ -485,127 +486,53 @@ void add_branch_cells(const TableLayout& layout, const Report& a, Row& row) {
 }
 
 // ---------------------------------------------------------------------------------------
-// The manifest: a small JSON reader (objects, arrays, strings, numbers, literals), enough for
-// DIR/sweep.json.
+// The manifest, DIR/sweep.json, read with the project's JSON library.
 
-struct Json {
-  enum class Type { Null, Boolean, Number, String, Array, Object } type = Type::Null;
-  double number = 0;
-  bool boolean = false;
-  std::string string;
-  std::vector<Json> array;
-  std::vector<std::pair<std::string, Json>> object;
-  const Json* get(const std::string& key) const {
-    for (const auto& [k, v] : object)
-      if (k == key) return &v;
-    return nullptr;
-  }
-};
+namespace rj = json::rj;
 
-class JsonReader {
+// Given, not the default: cereal's header makes the default accept NaN and Infinity, which are
+// not JSON. The manifest's numbers are integers (seeds up to 2^64 - 1), read exactly as
+// int64/uint64 whatever the flags; full precision keeps a double, should one be read, the one
+// written.
+constexpr unsigned kManifestParseFlags = rj::kParseFullPrecisionFlag;
+
+// The member `key` of `v` (the first, if it is there twice); none when `v` is not an object.
+const rj::Value* member(const rj::Value& v, const std::string& key) {
+  if (!v.IsObject()) return nullptr;
+  const rj::Value name(rj::StringRef(key.data(), static_cast<rj::SizeType>(key.size())));
+  const auto m = v.FindMember(name);
+  return m == v.MemberEnd() ? nullptr : &m->value;
+}
+
+// A field of the manifest as the type it must have; a field that is missing or of another type
+// (a number that is not an integer where one is expected, a negative seed) names the file and
+// the field.
+class ManifestFields {
  public:
-  JsonReader(const std::string& text, std::string file) : s_(text), file_(std::move(file)) {}
-  Json document() {
-    Json v = value();
-    space();
-    if (i_ != s_.size()) throw fail("text after the JSON document");
-    return v;
+  explicit ManifestFields(const fs::path& file) : file_(file) {}
+  const rj::Value& object(const rj::Value* v, const std::string& what) const {
+    return checked(v, &rj::Value::IsObject, what);
+  }
+  rj::Value::ConstArray array(const rj::Value* v, const std::string& what) const {
+    return checked(v, &rj::Value::IsArray, what).GetArray();
+  }
+  std::string string(const rj::Value* v, const std::string& what) const {
+    const rj::Value& s = checked(v, &rj::Value::IsString, what);
+    return std::string(s.GetString(), s.GetStringLength());
+  }
+  std::int64_t int64(const rj::Value* v, const std::string& what) const {
+    return checked(v, &rj::Value::IsInt64, what).GetInt64();
+  }
+  std::uint64_t uint64(const rj::Value* v, const std::string& what) const {
+    return checked(v, &rj::Value::IsUint64, what).GetUint64();
   }
 
  private:
-  TableError fail(const std::string& why) const {
-    std::size_t line = 1;
-    for (std::size_t k = 0; k < i_ && k < s_.size(); ++k) line += s_[k] == '\n';
-    return TableError(file_ + ":" + std::to_string(line) + ": JSON: " + why);
+  const rj::Value& checked(const rj::Value* v, bool (rj::Value::*is)() const, const std::string& what) const {
+    if (!v || !(v->*is)()) throw TableError(file_.string() + ": " + what + " is missing or of the wrong type");
+    return *v;
   }
-  void space() {
-    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
-  }
-  bool eat(char c) {
-    space();
-    if (i_ < s_.size() && s_[i_] == c) return ++i_, true;
-    return false;
-  }
-  void expect(char c) {
-    if (!eat(c)) throw fail(std::string("expected '") + c + "'");
-  }
-  std::string string() {
-    expect('"');
-    std::string out;
-    while (i_ < s_.size() && s_[i_] != '"') {
-      char c = s_[i_++];
-      if (c != '\\') {
-        out += c;
-        continue;
-      }
-      if (i_ >= s_.size()) break;
-      c = s_[i_++];
-      switch (c) {
-        case 'n': out += '\n'; break;
-        case 't': out += '\t'; break;
-        case 'r': out += '\r'; break;
-        case 'b': out += '\b'; break;
-        case 'f': out += '\f'; break;
-        case 'u': {
-          if (i_ + 4 > s_.size()) throw fail("a cut \\u escape");
-          const unsigned code = static_cast<unsigned>(std::stoul(s_.substr(i_, 4), nullptr, 16));
-          i_ += 4;
-          if (code < 0x80) out += static_cast<char>(code);
-          else if (code < 0x800) out += static_cast<char>(0xC0 | (code >> 6)), out += static_cast<char>(0x80 | (code & 0x3F));
-          else out += static_cast<char>(0xE0 | (code >> 12)), out += static_cast<char>(0x80 | ((code >> 6) & 0x3F)),
-               out += static_cast<char>(0x80 | (code & 0x3F));
-          break;
-        }
-        default: out += c;  // \" \\ \/
-      }
-    }
-    if (i_ >= s_.size()) throw fail("a string is not closed");
-    ++i_;
-    return out;
-  }
-  Json value() {
-    space();
-    if (i_ >= s_.size()) throw fail("unexpected end");
-    Json v;
-    const char c = s_[i_];
-    if (c == '{') {
-      ++i_;
-      v.type = Json::Type::Object;
-      if (eat('}')) return v;
-      do {
-        std::string key = string();
-        expect(':');
-        v.object.emplace_back(std::move(key), value());
-      } while (eat(','));
-      expect('}');
-    } else if (c == '[') {
-      ++i_;
-      v.type = Json::Type::Array;
-      if (eat(']')) return v;
-      do v.array.push_back(value());
-      while (eat(','));
-      expect(']');
-    } else if (c == '"') {
-      v.type = Json::Type::String;
-      v.string = string();
-    } else if (s_.compare(i_, 4, "true") == 0 || s_.compare(i_, 5, "false") == 0) {
-      v.type = Json::Type::Boolean;
-      v.boolean = s_[i_] == 't';
-      i_ += v.boolean ? 4 : 5;
-    } else if (s_.compare(i_, 4, "null") == 0) {
-      i_ += 4;
-    } else {
-      char* end = nullptr;
-      v.type = Json::Type::Number;
-      v.number = std::strtod(s_.c_str() + i_, &end);
-      if (end == s_.c_str() + i_) throw fail("unexpected character '" + std::string(1, c) + "'");
-      i_ = static_cast<std::size_t>(end - s_.c_str());
-    }
-    return v;
-  }
-  const std::string& s_;
-  std::string file_;
-  std::size_t i_ = 0;
+  const fs::path& file_;
 };
 
 }  // namespace
@@ -962,39 +889,42 @@ SweepManifest read_manifest(const fs::path& file) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec))
     throw TableError(file.string() + ": no sweep manifest (granular-sweep writes DIR/sweep.json before its first run)");
-  const Json doc = JsonReader(read_text(file), file.string()).document();
-  const auto need = [&](const Json* v, Json::Type type, const std::string& what) -> const Json& {
-    if (!v || v->type != type) throw TableError(file.string() + ": " + what + " is missing or of the wrong type");
-    return *v;
-  };
+  const std::string text = read_text(file);
+  rj::Document doc;
+  doc.Parse<kManifestParseFlags>(text.data(), text.size());
+  if (doc.HasParseError()) {  // named by the line of the offset rapidjson stopped at
+    const auto at = text.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(doc.GetErrorOffset(), text.size()));
+    throw TableError(file.string() + ":" + std::to_string(1 + std::count(text.begin(), at, '\n')) +
+                     ": JSON: " + rj::GetParseError_En(doc.GetParseError()));
+  }
+  const ManifestFields need(file);
   SweepManifest m;
   std::vector<std::string> axis_keys;
-  if (const Json* layout = doc.get("results_layout")) {
+  if (const rj::Value* layout = member(doc, "results_layout")) {
     TableLayout l;
-    for (const Json& a : need(layout->get("axes"), Json::Type::Array, "results_layout.axes").array)
-      l.axes.push_back({need(a.get("label"), Json::Type::String, "results_layout.axes[].label").string,
-                        need(a.get("key"), Json::Type::String, "results_layout.axes[].key").string,
-                        need(a.get("unit"), Json::Type::String, "results_layout.axes[].unit").string});
-    l.cycles = static_cast<std::int64_t>(need(layout->get("cycles"), Json::Type::Number, "results_layout.cycles").number);
-    l.branch_samples = static_cast<std::int64_t>(
-        need(layout->get("branch_samples"), Json::Type::Number, "results_layout.branch_samples").number);
+    for (const rj::Value& a : need.array(member(*layout, "axes"), "results_layout.axes"))
+      l.axes.push_back({need.string(member(a, "label"), "results_layout.axes[].label"),
+                        need.string(member(a, "key"), "results_layout.axes[].key"),
+                        need.string(member(a, "unit"), "results_layout.axes[].unit")});
+    l.cycles = need.int64(member(*layout, "cycles"), "results_layout.cycles");
+    l.branch_samples = need.int64(member(*layout, "branch_samples"), "results_layout.branch_samples");
     for (const AxisColumn& a : l.axes) axis_keys.push_back(a.key);
     m.layout = l;
   } else {
-    for (const Json& a : need(doc.get("axes"), Json::Type::Array, "axes").array)
-      axis_keys.push_back(need(a.get("key"), Json::Type::String, "axes[].key").string);
+    for (const rj::Value& a : need.array(member(doc, "axes"), "axes"))
+      axis_keys.push_back(need.string(member(a, "key"), "axes[].key"));
   }
-  for (const Json& p : need(doc.get("points"), Json::Type::Array, "points").array) {
+  for (const rj::Value& p : need.array(member(doc, "points"), "points")) {
     ManifestPoint mp;
-    mp.index = static_cast<std::int64_t>(need(p.get("index"), Json::Type::Number, "points[].index").number);
-    mp.seed = static_cast<std::uint64_t>(need(p.get("seed"), Json::Type::Number, "points[].seed").number);
-    mp.run_id = need(p.get("run_id"), Json::Type::String, "points[].run_id").string;
-    if (const Json* digest = p.get("config_digest"))
-      mp.config_digest = need(digest, Json::Type::String, "points[].config_digest").string;
-    const Json& values = need(p.get("values"), Json::Type::Object, "points[].values");
+    mp.index = need.int64(member(p, "index"), "points[].index");
+    mp.seed = need.uint64(member(p, "seed"), "points[].seed");
+    mp.run_id = need.string(member(p, "run_id"), "points[].run_id");
+    if (const rj::Value* digest = member(p, "config_digest"))
+      mp.config_digest = need.string(digest, "points[].config_digest");
+    const rj::Value& values = need.object(member(p, "values"), "points[].values");
     for (const std::string& key : axis_keys)
-      mp.values.push_back(need(values.get(key), Json::Type::String, "points[].values." + key).string);
-    m.points[need(p.get("name"), Json::Type::String, "points[].name").string] = std::move(mp);
+      mp.values.push_back(need.string(member(values, key), "points[].values." + key));
+    m.points[need.string(member(p, "name"), "points[].name")] = std::move(mp);
   }
   return m;
 }

@@ -4,8 +4,9 @@
 // waits for the lock, a crash between the temporary and the rename leaves the old table, a
 // point is not added twice, a header of another layout and a malformed row are refused with
 // the file and line), which rows are a design's points (the identity digest, the text forms of
-// their run.toml), a sweep resumed from its table without its run directories, the Slurm and
-// MPI modes appending concurrently, and the ensemble from the table alone.
+// their run.toml), the sweep manifest read as strict JSON (integers exact, NaN and bad escapes
+// refused with the file and line), a sweep resumed from its table without its run directories,
+// the Slurm and MPI modes appending concurrently, and the ensemble from the table alone.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/file.h>
@@ -508,6 +509,72 @@ TEST(ResultsTable, HeaderOfAnotherLayoutAndMalformedRowsAreRefusedWithFileAndLin
   refused(bad, "config_digest");
   bad = synthetic_row(layout, "a");
   refused(bad, "already on line 2");
+  fs::remove_all(d);
+}
+
+// A manifest as granular-sweep writes it, one point, its seed, run_id and axis value as JSON
+// text given here.
+std::string one_point_manifest(const std::string& seed, const std::string& run_id = "\"0123456789abcdef\"",
+                               const std::string& value = "\"0.3\"") {
+  return "{\n  \"format\": \"granular-solids-sweep\",\n  \"results_layout\": {\n    \"axes\": [{\"label\": \"delta\", "
+         "\"key\": \"packing.polydispersity\", \"unit\": \"1\"}],\n    \"cycles\": 3,\n    \"branch_samples\": 21\n  },\n"
+         "  \"points\": [\n    {\n      \"index\": 0,\n      \"name\": \"delta0.3_seed1\",\n      \"seed\": " +
+         seed + ",\n      \"run_id\": " + run_id +
+         ",\n      \"values\": {\"packing.polydispersity\": " + value + "}\n    }\n  ]\n}\n";
+}
+
+TEST(ResultsTable, ManifestSeedsAreExactIntegersAndMalformedJsonIsRefusedNamingTheFile) {
+  const fs::path d = scratch("manifest");
+  const fs::path file = d / "sweep.json";
+  const auto read = [&](const std::string& text) {
+    std::ofstream(file, std::ios::trunc) << text;
+    return read_manifest(file);
+  };
+  // Integers above 2^53 are not doubles: 2^53 + 1 and 2^64 - 1 come back as written.
+  for (const std::uint64_t seed : {std::uint64_t{9007199254740993u}, std::uint64_t{18446744073709551615u}}) {
+    const SweepManifest m = read(one_point_manifest(std::to_string(seed)));
+    ASSERT_EQ(m.points.count("delta0.3_seed1"), 1u);
+    EXPECT_EQ(m.points.at("delta0.3_seed1").seed, seed);
+    ASSERT_TRUE(m.layout);
+    EXPECT_EQ(m.layout->cycles, 3);
+    EXPECT_EQ(m.layout->branch_samples, 21);
+  }
+  // Escapes: \u with a surrogate pair is one code point in UTF-8 (U+1F600).
+  EXPECT_EQ(read(one_point_manifest("1", "\"a\\u00e9\\ud83d\\ude00\\n\"")).points.at("delta0.3_seed1").run_id,
+            "a\xc3\xa9\xf0\x9f\x98\x80\n");
+  // Not JSON: a TableError naming the file and the line (the seed is on line 12, the run_id on 13).
+  const auto refused = [&](const std::string& text, const std::string& what, int line) {
+    try {
+      read(text);
+      ADD_FAILURE() << "accepted a manifest with " << what;
+    } catch (const TableError& e) {
+      EXPECT_NE(std::string(e.what()).find(file.string() + ":" + std::to_string(line) + ": JSON: "), std::string::npos)
+          << what << ": " << e.what();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << what << ": not a TableError: " << e.what();
+    }
+  };
+  refused(one_point_manifest("NaN"), "a NaN seed", 12);
+  refused(one_point_manifest("Infinity"), "an infinite seed", 12);
+  refused(one_point_manifest("inf"), "an inf seed", 12);
+  refused(one_point_manifest("0x10"), "a hexadecimal seed", 12);
+  refused(one_point_manifest("+1"), "a seed with a plus sign", 12);
+  refused(one_point_manifest("1", "\"0123\\q\""), "an unknown escape", 13);
+  refused(one_point_manifest("1", "\"\\u12g4\""), "a \\u escape with a non-hex digit", 13);
+  refused(one_point_manifest("1", "\"\\uzz12\""), "a \\u escape without hex digits", 13);
+  refused(one_point_manifest("1", "\"\\ud83d\""), "a high surrogate alone", 13);
+  refused(one_point_manifest("1", "\"\\ud83d\\u0041\""), "a high surrogate before a non-surrogate", 13);
+  // JSON, but a seed that is not an unsigned integer: the field is named.
+  const auto wrong = [&](const std::string& seed) {
+    try {
+      read(one_point_manifest(seed));
+      ADD_FAILURE() << "accepted the seed " << seed;
+    } catch (const TableError& e) {
+      EXPECT_NE(std::string(e.what()).find(file.string() + ": points[].seed is missing or of the wrong type"),
+                std::string::npos) << e.what();
+    }
+  };
+  for (const char* seed : {"-1", "1.5", "18446744073709551616", "\"1\"", "null"}) wrong(seed);
   fs::remove_all(d);
 }
 

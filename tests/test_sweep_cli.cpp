@@ -1,7 +1,8 @@
 // granular-sweep as a user meets it: --help, bad sweep files (exit 2, nothing written), a
 // sweep killed mid-way and rerun (nothing computed twice, the same digests as a sweep that
-// never stopped), the Slurm-array mode, the MPI mode on 2 ranks when the build has MPI, and the
-// committed results tables recognised as their designs'.
+// never stopped), the Slurm-array mode, the MPI mode on 2 ranks when the build has MPI, the
+// rows granular-analyze --sweep appends from the manifest (a seed above 2^53 exactly; a manifest
+// that is not JSON refused), and the committed results tables recognised as their designs'.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -242,6 +243,47 @@ TEST(SweepCli, AnalyzeSweepAppendsMissingRowsAndAggregatesTheTable) {
   const Result bad = shell(std::string(GS_BINARY_DIR) + "/analyzer/granular-analyze --sweep " + (d / "none").string());
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.output.find((d / "none").string()), std::string::npos) << bad.output;
+  fs::remove_all(d);
+}
+
+TEST(SweepCli, AnalyzeSweepAppendsASeedAbove2To53Exactly) {
+  // 2^53 + 1: a double would read it as 2^53.
+  const fs::path d = scratch("big-seed");
+  const fs::path design = d / "big-seed.toml";
+  std::ofstream(design) << "[sweep]\nname = \"big-seed\"\nseeds = [9007199254740993]\n"
+                           "[sweep.parameters]\n\"packing.polydispersity\" = [0.3]\n"
+                           "[packing]\ngrains = 60\nwidth = 15.0\nheight = 30.0\n"
+                           "[compaction]\nwall_speed = 10.0\nrelax_max_time = 0.003\n"
+                           "[loading]\ninertial_number = 1e-2\nsamples_per_branch = 20\nmax_cycles = 3\nmin_cycles = 3\n";
+  const Result run = sweep(design.string() + " --out " + (d / "s").string());
+  ASSERT_EQ(run.code, 0) << run.output;
+  ASSERT_NE(slurp(d / "s" / "sweep.json").find("\"seed\": 9007199254740993,"), std::string::npos);
+  // The row granular-analyze appends takes its seed from the manifest.
+  fs::remove(d / "s" / "results.csv");
+  const Result analyze = shell(std::string(GS_BINARY_DIR) + "/analyzer/granular-analyze --sweep " + (d / "s").string() +
+                               " --no-figures");
+  ASSERT_EQ(analyze.code, 0) << analyze.output;
+  EXPECT_NE(analyze.output.find("(1 rows appended now)"), std::string::npos) << analyze.output;
+  const gs::analysis::ResultsTable t = gs::analysis::read_table(d / "s" / "results.csv");
+  ASSERT_EQ(t.rows.size(), 1u);
+  EXPECT_EQ(t.cell(0, "point"), "delta0.3_seed9007199254740993");
+  EXPECT_EQ(t.cell(0, "seed"), "9007199254740993");
+  fs::remove_all(d);
+}
+
+TEST(SweepCli, AnalyzeSweepRefusesAManifestThatIsNotJsonNamingIt) {
+  const fs::path d = scratch("bad-manifest");
+  const fs::path s = d / "s";
+  fs::create_directories(s / "runs");
+  const std::string analyze = std::string(GS_BINARY_DIR) + "/analyzer/granular-analyze --sweep " + s.string() + " --no-figures";
+  for (const char* text : {"{\"axes\": [], \"points\": [{\"index\": NaN}]}\n",
+                           "{\"axes\": [], \"points\": [{\"name\": \"a\\xb\"}]}\n"}) {
+    std::ofstream(s / "sweep.json", std::ios::trunc) << text;
+    const Result r = shell(analyze);
+    EXPECT_EQ(r.code, 2) << text << r.output;
+    EXPECT_NE(r.output.find("bad input: " + (s / "sweep.json").string() + ":1: JSON: "), std::string::npos)
+        << text << r.output;
+  }
   fs::remove_all(d);
 }
 
