@@ -3,6 +3,7 @@
 // validation, the defaults written to RUN/run.toml, `granular-sim check --defaults` and
 // docs/CONFIG.md, so that they cannot drift apart. SI units throughout.
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "sim/parameters.hpp"
@@ -45,6 +46,10 @@ std::string value_toml(const Config& c, const std::string& key, const std::strin
 void set_value_toml(Config& c, const std::string& key, const std::string& value_toml, const std::string& where);
 // parse_config's checks across keys (grains fit the box, periodic width, time step, ...).
 void check_config(const Config& c, const std::string& where);
+
+// s as a TOML basic string, quoted, with the escapes \" \\ \n \t \r and \uXXXX for the other
+// control characters (all of them also valid JSON and C).
+std::string toml_string(std::string_view s);
 
 // "verlet", "arkode", "cvode".
 const char* integrator_name(IntegratorMethod m);

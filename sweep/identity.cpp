@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <charconv>
-#include <cstdio>
 #include <map>
 #include <stdexcept>
 #include <string_view>
@@ -69,23 +68,6 @@ const std::map<std::string_view, std::string_view> kReference = {
     {"time.step_fraction", "0.1"}
 };
 
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (const char ch : s) {
-    if (ch == '"' || ch == '\\') {
-      out += '\\';
-      out += ch;
-    } else if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04X", static_cast<unsigned>(ch));
-      out += buf;
-    } else {
-      out += ch;
-    }
-  }
-  return out + "\"";
-}
-
 std::string real(double x) {
   char buf[64];
   std::string s(buf, std::to_chars(buf, buf + sizeof buf, x).ptr);
@@ -101,7 +83,7 @@ std::string canonical_value(const Config& c, const std::string& key) {
   if (const auto* i = v.as_integer()) return std::to_string(i->get());
   if (const auto* d = v.as_floating_point()) return real(d->get());
   if (const auto* b = v.as_boolean()) return b->get() ? "true" : "false";
-  if (const auto* s = v.as_string()) return quoted(s->get());
+  if (const auto* s = v.as_string()) return toml_string(s->get());
   throw std::logic_error("identity_text: key '" + key + "' has a value of no plain type: " + text);
 }
 
