@@ -32,7 +32,9 @@
 #include "analyzer/run_data.hpp"
 #include "checkpoints/checkpoint.hpp"
 #include "checkpoints/journal.hpp"
+#include "checkpoints/names.hpp"
 #include "checkpoints/run_directory.hpp"
+#include "checkpoints/schema.hpp"
 #include "gs/version.hpp"
 #include "sim/config.hpp"
 #include "sim/generate.hpp"
@@ -149,8 +151,21 @@ py::object event_value(const gs::ckpt::EventValue& v) {
 
 // ---- Checkpoints and the journal ------------------------------------------------------------
 
-// A verified checkpoint as {"root": {attr: value}, "groups": {path: {"columns": {name: array},
-// "attributes": {name: value}}}}; the columns are numpy arrays (float64 or int64).
+// The units the file itself gives a group's columns and attributes, by the reader's lookup
+// (Group::unit: a dataset's `units`, an attribute's NAME_units companion); a name without one
+// (a version-1 file, an int64 or string attribute) is left out.
+py::dict stored_units(const gs::ckpt::Group& g) {
+  py::dict units;
+  for (const auto& [name, column] : g.columns)
+    if (std::string u = g.unit(name); !u.empty()) units[py::str(name)] = u;
+  for (const auto& [name, value] : g.attributes)
+    if (std::string u = g.unit(name); !u.empty()) units[py::str(name)] = u;
+  return units;
+}
+
+// A verified checkpoint as {"root": {attr: value}, "root_units": {attr: unit}, "groups": {path:
+// {"columns": {name: array}, "attributes": {name: value}, "units": {name: unit}}}}; the columns
+// are numpy arrays (float64 or int64), the units those stored in the file (stored_units).
 py::dict read_checkpoint(const fs::path& file) {
   gs::ckpt::Checkpoint c;
   {
@@ -168,12 +183,57 @@ py::dict read_checkpoint(const fs::path& file) {
     py::dict group;
     group["columns"] = columns;
     group["attributes"] = attributes(g.attributes);
+    group["units"] = stored_units(g);
     groups[py::str(path)] = group;
   }
+  gs::ckpt::Group root;  // the root's attributes as a group, for the same unit lookup
+  root.attributes = std::move(c.root);
   py::dict out;
-  out["root"] = attributes(c.root);
+  out["root"] = attributes(root.attributes);
+  out["root_units"] = stored_units(root);
   out["groups"] = groups;
   return out;
+}
+
+// The schema's unit of every column and attribute (checkpoints/schema.cpp) as {group: {name:
+// unit}}, groups and names in the schema's order (docs/CHECKPOINT.md's); "" is the root. Each
+// unit is schema_unit's, what a version-1 file, which stores none, means.
+py::dict checkpoint_units() {
+  py::dict table;
+  for (const gs::ckpt::Field& f : gs::ckpt::checkpoint_schema()) {
+    py::str group(f.group);
+    if (!table.contains(group)) table[group] = py::dict();
+    py::dict fields = table[group].cast<py::dict>();
+    fields[py::str(f.name)] = gs::ckpt::schema_unit(f.group, f.name);
+  }
+  return table;
+}
+
+// The checkpoint names the Python side spells (checkpoints/names.hpp), as nested submodules
+// that read like the C++: names.state.grains.kGroup is names::state::grains::kGroup.
+void bind_names(py::module_& m) {
+  namespace names = gs::ckpt::names;
+  py::module_ n = m.def_submodule("names", "Checkpoint names (checkpoints/names.hpp) the package uses.");
+  py::module_ root = n.def_submodule("root");
+  root.attr("kGroup") = names::root::kGroup;
+  root.attr("cycle") = names::root::cycle;
+  root.attr("step") = names::root::step;
+  root.attr("time") = names::root::time;
+  root.attr("state_digest") = names::root::state_digest;
+  root.attr("config") = names::root::config;
+  py::module_ state = n.def_submodule("state");
+  state.def_submodule("grains").attr("kGroup") = names::state::grains::kGroup;
+  state.def_submodule("contacts").attr("kGroup") = names::state::contacts::kGroup;
+  state.def_submodule("walls").attr("kGroup") = names::state::walls::kGroup;
+  state.def_submodule("protocol").attr("kGroup") = names::state::protocol::kGroup;
+  n.def_submodule("samples").attr("kGroup") = names::samples::kGroup;
+  py::module_ peak = n.def_submodule("peak");
+  peak.attr("kGroup") = names::peak::kGroup;
+  peak.attr("cycle") = names::peak::cycle;
+  peak.attr("sigma_yy") = names::peak::sigma_yy;
+  peak.def_submodule("grains").attr("kGroup") = names::peak::grains::kGroup;
+  peak.def_submodule("contacts").attr("kGroup") = names::peak::contacts::kGroup;
+  peak.def_submodule("wall_contacts").attr("kGroup") = names::peak::wall_contacts::kGroup;
 }
 
 // The journal's events as dicts in the order of the file, each {"seq", "event", "wall_time",
@@ -390,6 +450,10 @@ PYBIND11_MODULE(_core, m) {
   }, py::arg("run_dir"), py::arg("threads"), py::arg("max_cycles"), py::arg("progress"), py::arg("echo"));
 
   m.def("read_checkpoint", &read_checkpoint, py::arg("file"));
+  m.def("checkpoint_units", &checkpoint_units,
+        "{group: {name: unit}} of every column and attribute of the schema (checkpoints/schema.cpp).");
+  m.attr("units_suffix") = gs::ckpt::kUnitsSuffix;
+  bind_names(m);
   m.def("read_journal", &read_journal, py::arg("file"));
   m.def("list_checkpoints", &list_checkpoints, py::arg("run_dir"));
   m.def("checkpoint_path", &gs::ckpt::checkpoint_path, py::arg("run_dir"), py::arg("cycle"));
