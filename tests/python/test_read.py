@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import granular_solids as gs
+from granular_solids import _core
 from conftest import SOURCE
 
 GOLDEN_RUN = SOURCE / "tests" / "data" / "format-1" / "run"  # committed: 200 grains, cycles 0..2
@@ -50,11 +51,21 @@ def test_every_column_is_the_files_and_carries_its_unit(run):
 def test_units_are_those_of_docs_checkpoint(run):
     c = run.checkpoint(2)
     assert c.grains.units["x"] == "m" and c.grains.units["vx"] == "m/s" and c.grains.units["mass"] == "kg/m"
-    assert c.grains.units["inertia"] == "kg m" and c.grains.units["torque"] == "N" and c.grains.units["id"] == "-"
+    assert c.grains.units["inertia"] == "kg m" and c.grains.units["torque"] == "N" and c.grains.units["id"] == "1"
     assert c.contacts.units["normal_force"] == "N/m" and c.samples.units["sigma_yy"] == "Pa"
     assert c.samples.units["kinetic_energy"] == "J/m" and c.peak.contacts.units["branch_x"] == "m"
     assert c.peak.attributes.units["sigma_yy"] == "Pa" and c.attributes.units["time"] == "s"
+    assert c.contacts.units["i"] == "1" and c.attributes.units["step"] == "1" and c.attributes.units["config"] == "-"
     assert gs.units.unit_of("state/grains", "x", stored="km") == "km"  # a file's own unit wins
+    assert gs.units.unit_of("state/grains", "a_diagnostic") is None
+
+
+def test_the_units_table_is_the_cpp_schemas():
+    assert gs.units.CHECKPOINT_UNITS == _core.checkpoint_units()
+    assert "N/m" not in (SOURCE / "python" / "granular_solids" / "units.py").read_text()  # no copy of it
+    table = gs.units.CHECKPOINT_UNITS
+    assert list(table["state/grains"])[:4] == ["id", "x", "y", "vx"] and table[""]["time"] == "s"
+    assert table["state/protocol"]["cycle_loop_area"] == "J/m^3" and table["samples"]["step"] == "1"
 
 
 def test_a_checkpoints_config_peak_and_frames(run):
