@@ -25,6 +25,7 @@ from typing import NamedTuple, Optional
 from . import _core
 from ._core import (BadInput, CheckpointError, ConfigError, Error, PackingError, Progress, RunBusy,
                     UsageError)
+from ._core import names
 from .units import CHECKPOINT_UNITS, unit_of
 
 __all__ = ["Config", "run", "resume", "open_run", "analyze", "Run", "Checkpoint", "Table", "Quantities",
@@ -247,18 +248,28 @@ class Table(_WithUnits):
         return f"Table('{self.name}', {self.rows} rows: {cols})"
 
 
+_NO_GROUP = {"columns": {}, "attributes": {}, "units": {}}
+
+
 def _checkpoint_table(groups, path):
-    g = groups.get(path, {"columns": {}, "attributes": {}})
+    g = groups.get(path, _NO_GROUP)
     # The documented columns first, in the order of docs/CHECKPOINT.md, then the others by name.
     known = list(CHECKPOINT_UNITS.get(path, {}))
-    names = sorted(g["columns"], key=lambda n: (known.index(n), "") if n in known else (len(known), n))
-    return Table(path, {n: g["columns"][n] for n in names}, {n: unit_of(path, n) for n in names},
-                 _quantities(groups, path))
+    columns = sorted(g["columns"], key=lambda n: (known.index(n), "") if n in known else (len(known), n))
+    return Table(path, {n: g["columns"][n] for n in columns},
+                 {n: unit_of(path, n, g["units"].get(n)) for n in columns}, _group_quantities(groups, path))
 
 
-def _quantities(groups, path):
-    attrs = groups.get(path, {"attributes": {}})["attributes"]
-    return Quantities(attrs, {n: unit_of(path, n) for n in attrs})
+def _group_quantities(groups, path):
+    g = groups.get(path, _NO_GROUP)
+    return _quantities(path, g["attributes"], g["units"])
+
+
+def _quantities(path, attrs, stored):
+    # A NAME_units companion is the unit of NAME, which .units gives: not a quantity of its own.
+    suffix = _core.units_suffix
+    kept = [n for n in attrs if not (n.endswith(suffix) and n[:-len(suffix)] in attrs)]
+    return Quantities({n: attrs[n] for n in kept}, {n: unit_of(path, n, stored.get(n)) for n in kept})
 
 
 class Peak:
@@ -266,10 +277,10 @@ class Peak:
     ``wall_contacts`` (Tables) and the attributes (``peak.sigma_yy``, ``peak.attributes.units``)."""
 
     def __init__(self, groups):
-        self.attributes = _quantities(groups, "peak")
-        self.grains = _checkpoint_table(groups, "peak/grains")
-        self.contacts = _checkpoint_table(groups, "peak/contacts")
-        self.wall_contacts = _checkpoint_table(groups, "peak/wall_contacts")
+        self.attributes = _group_quantities(groups, names.peak.kGroup)
+        self.grains = _checkpoint_table(groups, names.peak.grains.kGroup)
+        self.contacts = _checkpoint_table(groups, names.peak.contacts.kGroup)
+        self.wall_contacts = _checkpoint_table(groups, names.peak.wall_contacts.kGroup)
 
     def __getattr__(self, name):  # peak.sigma_yy: an attribute of /peak
         if "attributes" not in self.__dict__:
@@ -277,7 +288,8 @@ class Peak:
         return getattr(self.attributes, name)
 
     def __repr__(self):
-        return (f"Peak(cycle={self.attributes.get('cycle')}, sigma_yy={self.attributes.get('sigma_yy')} Pa, "
+        return (f"Peak(cycle={self.attributes.get(names.peak.cycle)}, "
+                f"sigma_yy={self.attributes.get(names.peak.sigma_yy)} Pa, "
                 f"{self.grains.rows} grains, {self.contacts.rows} contacts)")
 
 
@@ -291,21 +303,22 @@ class Checkpoint:
         self.file = Path(file)
         data = _core.read_checkpoint(self.file)
         self._groups = data["groups"]
-        root = data["root"]
-        self.attributes = Quantities(root, {n: unit_of("", n) for n in root})
-        self.cycle, self.step, self.time = root.get("cycle"), root.get("step"), root.get("time")
-        self.digest = root.get("state_digest")
-        self.grains = _checkpoint_table(self._groups, "state/grains")
-        self.contacts = _checkpoint_table(self._groups, "state/contacts")
-        self.walls = _quantities(self._groups, "state/walls")
-        self.protocol = _checkpoint_table(self._groups, "state/protocol")
-        self.samples = _checkpoint_table(self._groups, "samples")
-        self.peak = Peak(self._groups) if "peak" in self._groups else None
+        root = names.root
+        self.attributes = _quantities(root.kGroup, data["root"], data["root_units"])
+        self.cycle, self.step, self.time = (self.attributes.get(root.cycle), self.attributes.get(root.step),
+                                            self.attributes.get(root.time))
+        self.digest = self.attributes.get(root.state_digest)
+        self.grains = _checkpoint_table(self._groups, names.state.grains.kGroup)
+        self.contacts = _checkpoint_table(self._groups, names.state.contacts.kGroup)
+        self.walls = _group_quantities(self._groups, names.state.walls.kGroup)
+        self.protocol = _checkpoint_table(self._groups, names.state.protocol.kGroup)
+        self.samples = _checkpoint_table(self._groups, names.samples.kGroup)
+        self.peak = Peak(self._groups) if names.peak.kGroup in self._groups else None
 
     @property
     def config(self):
         """The resolved configuration the run used (root attribute ``config``)."""
-        return Config.from_toml(self.attributes["config"], f"{self.file}:/config")
+        return Config.from_toml(self.attributes[names.root.config], f"{self.file}:/{names.root.config}")
 
     def groups(self):
         return sorted(self._groups)

@@ -1,6 +1,7 @@
 """open_run reads a run directory through the checkpoint contract: the resolved configuration,
 the journal's events, the cycles, and every checkpoint's tables as numpy arrays with their
-units (docs/CHECKPOINT.md), the same numbers h5py reads."""
+units (docs/CHECKPOINT.md), the same numbers h5py reads; the units are the file's, else the C++
+schema's (a version-1 file stores none)."""
 import json
 
 import h5py
@@ -9,7 +10,7 @@ import pytest
 
 import granular_solids as gs
 from granular_solids import _core
-from conftest import SOURCE
+from conftest import GOLDEN, SOURCE
 
 GOLDEN_RUN = SOURCE / "tests" / "data" / "format-1" / "run"  # committed: 200 grains, cycles 0..2
 
@@ -17,6 +18,12 @@ GOLDEN_RUN = SOURCE / "tests" / "data" / "format-1" / "run"  # committed: 200 gr
 @pytest.fixture(scope="module")
 def run():
     return gs.open_run(GOLDEN_RUN)
+
+
+@pytest.fixture(scope="module")
+def fresh(tmp_path_factory):
+    """A run of the current format: compaction and one cycle (a /peak)."""
+    return gs.run(GOLDEN, tmp_path_factory.mktemp("fresh") / "run", max_cycles=1)
 
 
 def test_the_run_holds_its_configuration_events_and_cycles(run):
@@ -66,6 +73,39 @@ def test_the_units_table_is_the_cpp_schemas():
     table = gs.units.CHECKPOINT_UNITS
     assert list(table["state/grains"])[:4] == ["id", "x", "y", "vx"] and table[""]["time"] == "s"
     assert table["state/protocol"]["cycle_loop_area"] == "J/m^3" and table["samples"]["step"] == "1"
+
+
+def test_every_unit_of_a_fresh_checkpoint_is_the_files(fresh):
+    for cycle in fresh.cycles:
+        c = fresh.checkpoint(cycle)
+        assert c.peak is not None or cycle == 0
+        with h5py.File(c.file, "r") as f:
+            assert f.attrs["format_version"] == _core.checkpoint_format_version >= 2
+            for path in [""] + c.groups():
+                g = c.group(path) if path else None
+                h = f[path] if path else f
+                datasets = [k for k in h if isinstance(h[k], h5py.Dataset)] if path else []
+                assert sorted(g or []) == sorted(datasets), path
+                for name in datasets:
+                    stored = h[name].attrs["units"]
+                    # The table alone gives what the file says too: the file was labelled from it.
+                    assert g.units[name] == stored == gs.units.unit_of(path, name), (path, name)
+                attributes = g.attributes if path else c.attributes
+                companions = [n for n in h.attrs if n.endswith("_units") and n[:-len("_units")] in h.attrs]
+                assert sorted(attributes) == sorted(set(h.attrs) - set(companions)), path
+                for name in attributes:
+                    stored = h.attrs.get(name + "_units")
+                    expected = stored if stored is not None else gs.units.CHECKPOINT_UNITS[path][name]
+                    assert attributes.units[name] == expected == gs.units.unit_of(path, name), (path, name)
+
+
+def test_a_version_1_checkpoint_has_the_units_of_a_fresh_one(run, fresh):
+    old, new = run.checkpoint(1), fresh.checkpoint(1)
+    assert old.groups() == new.groups()
+    for path in old.groups():
+        assert old.group(path).units == new.group(path).units, path
+        assert old.group(path).attributes.units == new.group(path).attributes.units, path
+    assert old.attributes.units == new.attributes.units
 
 
 def test_a_checkpoints_config_peak_and_frames(run):
