@@ -1,9 +1,10 @@
 #pragma once
 // Every name in a checkpoint (docs/CHECKPOINT.md "Schema"): the root attributes, each group's
 // path, and each group's columns and attributes. The writer and restore (app/snapshot.cpp),
-// the analyzer (analyzer/run_data.cpp), the XDMF sidecar (checkpoints/xdmf.cpp) and the
-// schema table of types, units and meanings (checkpoints/schema.cpp) spell them from here;
-// no other source spells a checkpoint name as a string literal.
+// the analyzer (analyzer/run_data.cpp), the XDMF sidecar (checkpoints/xdmf.cpp), the
+// schema table of types, units and meanings (checkpoints/schema.cpp) and the Python package
+// (python/core.cpp hands granular_solids the names it uses) spell them from here; no other
+// source spells a checkpoint name as a string literal.
 //
 // One namespace per HDF5 group, nested as the groups are, so a name reads as its path:
 // names::state::grains::x is the dataset /state/grains/x, names::peak::sigma_yy the attribute
