@@ -5,7 +5,8 @@
 # description, and the granular-sim command line. Everything that opens a file on the
 # simulator's side lives here.
 add_library(gs_app STATIC
-  config_file.cpp host.cpp packing_input.cpp packing_file.cpp lammps.cpp snapshot.cpp runner.cpp tile.cpp integrator_compare.cpp)
+  config_file.cpp host.cpp packing_input.cpp packing_file.cpp lammps.cpp snapshot.cpp runner.cpp tile.cpp integrator_compare.cpp
+  frames.cpp)
 target_link_libraries(gs_app PUBLIC gs_engine gs_checkpoints PkgConfig::XXHASH Threads::Threads)
 
 add_executable(granular-sim main.cpp)

@@ -33,6 +33,8 @@
 #include "app/snapshot.hpp"
 #include "sim/verlet.hpp"
 #include "sim/neighbors.hpp"
+#include "app/frames.hpp"
+#include "checkpoints/frames.hpp"
 
 namespace fs = std::filesystem;
 
@@ -140,6 +142,7 @@ class Driver {
       view_.update(p, start_step);
       if (opt_.on_progress) opt_.on_progress({phase_name(p.phase), p.cycle, p.step, p.eps_yy, p.sigma_yy, p.fraction});
       poll();
+      if (p.frame >= 0) write_frame(s, proto, p);
       if (opt_.stop_requested && opt_.stop_requested->load()) throw StopRequested{s.step};
     };
     try {
@@ -194,6 +197,11 @@ class Driver {
       }
     } catch (const PendingWriteFailed&) {
       return settle();  // the storage failure: run_failed, exit code 1
+    } catch (const ckpt::FramesError& e) {
+      // Frames are output, but a run asked for them: it ends as a failed checkpoint write
+      // does (exit 1), the checkpoints before it kept, and resume reruns the cycle.
+      if (const int rc = settle(); rc != 0) return rc;
+      return storage_failure(s.step, e.what());
     } catch (const StopRequested& r) {
       // A clean stop at a sample: the checkpoint on its way is finished and journaled first,
       // then the stop names the checkpoint that resume continues from.
@@ -277,6 +285,26 @@ class Driver {
     }
   }
 
+  // Frame p.frame of the cycle under way, at the sample just taken. HDF5 is called by one
+  // thread at a time (Debian's HDF5 is serial): a checkpoint still being written is waited for
+  // (and journaled) first, and the next one starts after the cycle's last frame, which ends it.
+  void write_frame(const System& s, Protocol& proto, const Progress& p) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (pending_ && !pending_->outcome) pending_->outcome = pending_->future.get();
+    poll();
+    const std::int64_t per_branch = cfg_.output.frames_per_branch;
+    if (p.frame == 0 || !frames_ || frames_->cycle() != p.cycle) {
+      frames_.reset();
+      frames_.emplace(dir_, ckpt::FramesInfo{std::string(kProducer), info_.run_id, p.cycle, per_branch});
+    }
+    frames_->add(capture_frame(s, proto.record().samples.back(), p.phase, p.frame));
+    if (p.frame == 2 * per_branch - 1) {
+      frames_->finish();
+      frames_.reset();
+    }
+    frames_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
   // A pending write that failed, seen by poll() in the middle of the protocol's advance: the
   // run stops there rather than computing to its next boundary for nothing.
   struct PendingWriteFailed {};
@@ -332,6 +360,7 @@ class Driver {
         .with("checkpoint_thread_seconds", background_seconds_)
         .with("overhead_fraction", total > 0 ? (proto.sampling_seconds() + persist_seconds_) / total : 0.0)
         .with("cpu_seconds", process_cpu_seconds() - cpu_start_);
+    if (cfg_.output.frames_per_branch > 0) e.with("frames_seconds", frames_seconds_);
   }
 
   // CPU time of every thread of the process: the step loop's, the checkpoint writer's. A
@@ -403,6 +432,10 @@ class Driver {
   double persist_seconds_ = 0;     // the run's time at checkpoint boundaries, this process
   double background_seconds_ = 0;  // the writer thread's time, overlapping the run
   double cpu_start_ = 0;           // process CPU seconds when this process's loop began
+  // The frames of the cycle under way, if any (output.frames_per_branch). Declared before
+  // pending_, so that it is closed after a pending checkpoint's writer is done with HDF5.
+  std::optional<ckpt::FramesWriter> frames_;
+  double frames_seconds_ = 0;  // the run's time writing frames, this process
   std::optional<Pending> pending_;  // the checkpoint being written, if any
   std::string rng_state_;
   std::int64_t last_cycle_ = -1;             // the last checkpoint journaled, for a stop

@@ -50,6 +50,10 @@ fs::path checkpoint_path(const fs::path& run_dir, std::int64_t cycle) {
   return run_dir / kCheckpointsDir / checkpoint_file_name(cycle);
 }
 
+fs::path frames_path(const fs::path& run_dir, std::int64_t cycle) {
+  return run_dir / kFramesDir / checkpoint_file_name(cycle);
+}
+
 std::string checkpoint_relative(const std::string& file_name) { return std::string(kCheckpointsDir) + "/" + file_name; }
 
 std::string checkpoint_relative(std::int64_t cycle) { return checkpoint_relative(checkpoint_file_name(cycle)); }

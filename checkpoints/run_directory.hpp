@@ -7,6 +7,8 @@
 //   RUN/checkpoints/cycle-N.h5    one checkpoint per cycle, N zero-padded to at least 4 digits
 //   RUN/writer.lock               held (flock) by the one process writing the run; absent or
 //                                 stale when none is
+//   RUN/frames/cycle-N.h5         states inside cycle N (output.frames_per_branch), with
+//                                 cycle-N.xmf, cycle-N.pvd and cycle-N/*.vtu beside it
 //
 // The writer (app/runner.cpp), the analyzer, the sweep and the XDMF writer all name files
 // through this header; nothing else spells these names. The names inside a checkpoint are
@@ -24,6 +26,7 @@ inline constexpr const char* kRunConfigFile = "run.toml";
 inline constexpr const char* kJournalFile = "journal.jsonl";
 inline constexpr const char* kCheckpointsDir = "checkpoints";
 inline constexpr const char* kWriterLockFile = "writer.lock";
+inline constexpr const char* kFramesDir = "frames";
 
 // The run_id of the run whose resolved configuration (run.toml) is `config_toml`: its XXH3-64
 // as 16 lower-case hex digits. Every checkpoint of the run carries it (root attribute run_id),
@@ -41,6 +44,9 @@ std::optional<std::int64_t> checkpoint_cycle(const std::string& file_name);
 std::filesystem::path checkpoint_path(const std::filesystem::path& run_dir, std::int64_t cycle);
 std::string checkpoint_relative(std::int64_t cycle);
 std::string checkpoint_relative(const std::string& file_name);
+
+// RUN/frames/cycle-N.h5: cycle N's frames, named as its checkpoint is (checkpoints/frames.hpp).
+std::filesystem::path frames_path(const std::filesystem::path& run_dir, std::int64_t cycle);
 
 struct ListedCheckpoint {
   std::int64_t cycle;

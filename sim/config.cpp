@@ -190,6 +190,9 @@ constexpr Section kSections[] = {
      "Phase 2 (Sec. II): uniaxial loading to eps_yy^max and unloading to eps_yy = 0, repeated "
      "until the hysteresis loop is stationary (the limit cycle)."},
     {"safety", "Checks that stop a failing run early, keeping the last good checkpoint."},
+    {"output",
+     "What a run writes beside its checkpoints, for viewing only: a resumed run never reads it "
+     "(docs/CHECKPOINT.md, \"Frames inside a cycle\")."},
 };
 
 constexpr Parameter kParameters[] = {
@@ -328,6 +331,13 @@ constexpr Parameter kParameters[] = {
          "the run fails if an overlap exceeds this x the smaller radius of the pair (2: one disk inside the other)"),
     integer(GS_KEY(safety, check_interval), 1, 1'000'000'000, "steps",
             "steps between the NaN, overlap and escape checks"),
+
+    integer(GS_KEY(output, frames_per_branch), 0, 1'000'000, "1",
+            "states written per loading and per unloading branch into RUN/frames/cycle-NNNN.h5 (with "
+            "XDMF and VTK files for ParaView): frame k = 1..N of a branch at the sample that ends "
+            "interval ceil(k S / N) of its S = loading.samples_per_branch, the branch's end included; "
+            "0 = no frames",
+            "<= loading.samples_per_branch"),
 };
 
 #undef GS_KEY
@@ -765,6 +775,14 @@ void check_initial_overlap(const Config& c, const std::string& file) {
                     ", where a run fails: such a packing could not start");
 }
 
+// Frames sit on samples, at most one per sample interval.
+void check_frames(const Config& c, const std::string& file) {
+  if (c.output.frames_per_branch <= c.loading.samples_per_branch) return;
+  throw ConfigError(file + ": output.frames_per_branch = " + std::to_string(c.output.frames_per_branch) +
+                    " exceeds loading.samples_per_branch = " + std::to_string(c.loading.samples_per_branch) +
+                    ": frames are taken at samples, one per sample interval at most");
+}
+
 void check_cycles(const Config& c, const std::string& file) {
   if (c.loading.min_cycles <= c.loading.max_cycles) return;
   throw ConfigError(file + ": loading.min_cycles = " + std::to_string(c.loading.min_cycles) +
@@ -802,6 +820,9 @@ constexpr CrossCheck kCrossChecks[] = {
     {check_initial_overlap,
      "**Initial overlap**: `packing.max_initial_overlap <= safety.max_overlap`, since a packing "
      "overlapping more would fail the run at its first check."},
+    {check_frames,
+     "**Frames**: `output.frames_per_branch <= loading.samples_per_branch`, since frames are taken "
+     "at samples."},
 };
 
 void check_across_keys(const Config& c, const std::string& file) {

@@ -107,6 +107,12 @@ struct Config {
     std::int64_t check_interval = 1000;  // steps between NaN / overlap / escape checks
     bool operator==(const Safety&) const = default;
   } safety;
+  struct Output {
+    // States written inside each branch for viewing (RUN/frames/, docs/CHECKPOINT.md
+    // "Frames"); 0 = none. Output only: checkpoints stay the restart points.
+    std::int64_t frames_per_branch = 0;
+    bool operator==(const Output&) const = default;
+  } output;
 
   // Field-by-field equality: parsing a written run.toml must give back the same Config.
   bool operator==(const Config&) const = default;

@@ -132,6 +132,15 @@ void Protocol::steer_interval(double dt) {
   st_.strain_rate = strain / (static_cast<double>(st_.interval_steps) * dt);
 }
 
+std::int64_t Protocol::frame_at(std::int64_t m, bool loading) const {
+  // Frame k = 1..N of a branch at the sample that ends interval ceil(k S / N): the first
+  // interval end m at which floor(m N / S) reaches k. N <= S (config), so each k has its own
+  // sample, the branch's last (m = S) is frame N, and N dividing S gives strains k emax / N.
+  const std::int64_t N = cfg_.output.frames_per_branch, S = cfg_.loading.samples_per_branch;
+  if (N <= 0 || (m * N) / S == ((m - 1) * N) / S) return -1;
+  return (m * N) / S - 1 + (loading ? 0 : N);
+}
+
 void Protocol::check_health(const System& s) const {
   const double ke = kinetic_energy(s);
   if (!std::isfinite(ke)) throw NumericalFailure(s.step, "non-finite kinetic energy (NaN or overflow)");
@@ -350,7 +359,8 @@ BoundaryReport Protocol::branch(System& s, const std::function<void(const Progre
       if (st_.interval < S) steer_interval(dt);
       if (progress) {
         const double f = (static_cast<double>(st_.interval) / static_cast<double>(S) + (loading ? 0.0 : 1.0)) / 2.0;
-        progress({st_.phase, st_.cycle, s.step, record_.samples.back().eps_yy, record_.samples.back().sigma_yy, f});
+        progress({st_.phase, st_.cycle, s.step, record_.samples.back().eps_yy, record_.samples.back().sigma_yy, f,
+                  frame_at(st_.interval, loading)});
       }
     }
   }

@@ -96,6 +96,10 @@ struct Progress {
   std::int64_t cycle, step;
   double eps_yy, sigma_yy;
   double fraction;  // of the current phase (compaction, relaxation) or cycle
+  // The frame this sample is, 0 .. 2 output.frames_per_branch - 1 in the cycle (loading's
+  // first), or -1. The runner writes it from the system as it is during this call: the engine
+  // only says where frames fall, it opens no file.
+  std::int64_t frame = -1;
 };
 
 inline ckpt::Event make_event(std::string type) {
@@ -168,6 +172,8 @@ class Protocol {
   // number of steps so that every sample sits exactly on the strain grid.
   void steer_interval(double dt);
   void check_health(const System& s) const;
+  // The frame (Progress::frame) of the sample that ends interval m (1-based) of a branch.
+  std::int64_t frame_at(std::int64_t m, bool loading) const;
   void capture_peak(const System& s);
   ckpt::Event cycle_completed_event(const System& s);
   // Whether the loop is stationary after the cycle just completed, by loading.stationarity;

@@ -44,6 +44,10 @@ endif()
 if(TARGET test_kernel_variants)
   add_dependencies(test_kernel_variants granular-sim)
 endif()
+# The frames tests run the simulator binary (its refusal of a bad output.frames_per_branch).
+if(TARGET test_frames)
+  add_dependencies(test_frames granular-sim)
+endif()
 # The units tests run the simulator binary (a fresh run, its console and journal).
 if(TARGET test_units)
   add_dependencies(test_units granular-sim)
