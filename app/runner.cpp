@@ -35,6 +35,7 @@
 #include "sim/neighbors.hpp"
 #include "app/frames.hpp"
 #include "checkpoints/frames.hpp"
+#include "checkpoints/vtk.hpp"
 
 namespace fs = std::filesystem;
 
@@ -272,7 +273,14 @@ class Driver {
     auto state = std::make_shared<ckpt::Checkpoint>(std::move(c));
     auto work = [file = pending_->file, state] {
       try {
-        return Outcome{ckpt::write_verified(std::move(*state), file), {}};
+        // The VTK sidecar is rendered before the checkpoint moves to its writer and written
+        // once the checkpoint is durable and verified, as the XDMF sidecar is.
+        const auto vtk = ckpt::checkpoint_vtk(*state, file);
+        Outcome o{ckpt::write_verified(std::move(*state), file), {}};
+        const auto t0 = std::chrono::steady_clock::now();
+        for (const auto& [path, bytes] : vtk) ckpt::write_text_durably(path, bytes);
+        o.receipt.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        return o;
       } catch (const std::exception& err) {
         return Outcome{{}, err.what()};
       }

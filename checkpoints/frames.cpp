@@ -322,17 +322,17 @@ std::string xdmf_attribute(const std::string& h5, const std::string& dataset, co
 
 // ------------------------------------------------------------------------------------------
 
-Segments contact_segments(const Frame& f) {
-  const Frame::Grains& g = f.grains;
-  const double W = f.walls.width;
+Segments contact_segments(const std::vector<double>& x, const std::vector<double>& y,
+                          const std::vector<std::int64_t>& ci, const std::vector<std::int64_t>& cj, double W) {
   Segments s;
   const auto add = [&](std::size_t c, double x0, double y0, double x1, double y1) {
     s.points.insert(s.points.end(), {x0, y0, 0.0, x1, y1, 0.0});
     s.contact.push_back(static_cast<std::int64_t>(c));
   };
-  for (std::size_t c = 0; c < f.contacts.i.size(); ++c) {
-    const auto i = static_cast<std::size_t>(f.contacts.i[c]), j = static_cast<std::size_t>(f.contacts.j[c]);
-    const double xi = g.x[i], yi = g.y[i], xj = g.x[j], yj = g.y[j];
+  for (std::size_t c = 0; c < ci.size(); ++c) {
+    const auto i = static_cast<std::size_t>(ci[c]), j = static_cast<std::size_t>(cj[c]);
+    if (i >= x.size() || j >= x.size() || i >= y.size() || j >= y.size()) continue;  // not a pair of these grains
+    const double xi = x[i], yi = y[i], xj = x[j], yj = y[j];
     // The minimum image, as the engine's contact sees it: a difference beyond half the period
     // is a contact across the seam.
     const double raw = xi - xj;

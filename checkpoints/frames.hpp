@@ -54,7 +54,12 @@ struct Segments {
   std::vector<std::int64_t> contact;
   std::size_t size() const { return contact.size(); }
 };
-Segments contact_segments(const Frame& f);
+// Contacts (i[c], j[c]) of grains at (x, y) in a box of period `width`.
+Segments contact_segments(const std::vector<double>& x, const std::vector<double>& y,
+                          const std::vector<std::int64_t>& i, const std::vector<std::int64_t>& j, double width);
+inline Segments contact_segments(const Frame& f) {
+  return contact_segments(f.grains.x, f.grains.y, f.contacts.i, f.contacts.j, f.walls.width);
+}
 
 struct FramesInfo {
   std::string producer, run_id;

@@ -5,10 +5,14 @@
 // byte_order states, and this writer refuses to build elsewhere.
 #include "checkpoints/vtk.hpp"
 
+#include "checkpoints/checkpoint.hpp"
+#include "checkpoints/frames.hpp"
+
 #include <bit>
 #include <charconv>
 #include <cstring>
 #include <stdexcept>
+#include <tuple>
 
 static_assert(std::endian::native == std::endian::little, "the VTK files are written as little-endian bytes");
 
@@ -126,3 +130,106 @@ std::string render_pvd(const std::vector<DataSet>& sets) {
 }
 
 }  // namespace gs::ckpt::vtk
+
+namespace gs::ckpt {
+namespace {
+
+const std::vector<double>* reals(const Group& g, const char* name) {
+  const auto c = g.columns.find(name);
+  return c == g.columns.end() ? nullptr : std::get_if<std::vector<double>>(&c->second);
+}
+const std::vector<std::int64_t>* integers(const Group& g, const char* name) {
+  const auto c = g.columns.find(name);
+  return c == g.columns.end() ? nullptr : std::get_if<std::vector<std::int64_t>>(&c->second);
+}
+
+// x y z triples of two columns (z = 0).
+std::vector<double> triples(const std::vector<double>& a, const std::vector<double>& b) {
+  std::vector<double> v(3 * a.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    v[3 * k] = a[k];
+    v[3 * k + 1] = b[k];
+  }
+  return v;
+}
+
+// Grains as vertex cells: every float64 column of the table a point array, (vx, vy) and
+// (fx, fy) as the vectors velocity and force.
+vtk::Grid grains_grid(const Group& g) {
+  const std::vector<double>& x = *reals(g, "x");
+  const std::vector<double>& y = *reals(g, "y");
+  vtk::Grid grid;
+  grid.points = triples(x, y);
+  for (std::size_t k = 0; k < x.size(); ++k) grid.add_cell(vtk::kVertex, {static_cast<std::int64_t>(k)});
+  const auto unit = [&](const char* name) {
+    const auto u = g.units.find(name);
+    return u == g.units.end() ? std::string() : u->second;
+  };
+  for (const auto& [name, column] : g.columns) {
+    if (name == "x" || name == "y" || name == "vx" || name == "vy" || name == "fx" || name == "fy") continue;
+    if (const auto* r = std::get_if<std::vector<double>>(&column); r && r->size() == x.size())
+      grid.point_data.push_back({name, 1, *r, unit(name.c_str())});
+    else if (const auto* i = std::get_if<std::vector<std::int64_t>>(&column); i && i->size() == x.size())
+      grid.point_data.push_back({name, 1, std::vector<double>(i->begin(), i->end()), unit(name.c_str())});
+  }
+  for (const auto& [name, a, b] : {std::tuple{"velocity", "vx", "vy"}, std::tuple{"force", "fx", "fy"}})
+    if (reals(g, a) && reals(g, b) && reals(g, a)->size() == x.size())
+      grid.point_data.push_back({name, 3, triples(*reals(g, a), *reals(g, b)), unit(a)});
+  return grid;
+}
+
+// Contacts as their segments, each with its contact's float64 columns as cell arrays.
+vtk::Grid contacts_grid(const Group& contacts, const Group& grains, double width) {
+  const Segments seg = contact_segments(*reals(grains, "x"), *reals(grains, "y"), *integers(contacts, "i"),
+                                        *integers(contacts, "j"), width);
+  vtk::Grid grid;
+  grid.points = seg.points;
+  for (std::size_t k = 0; k < seg.size(); ++k)
+    grid.add_cell(vtk::kLine, {static_cast<std::int64_t>(2 * k), static_cast<std::int64_t>(2 * k + 1)});
+  const std::size_t rows = integers(contacts, "i")->size();
+  for (const auto& [name, column] : contacts.columns) {
+    const auto* r = std::get_if<std::vector<double>>(&column);
+    if (!r || r->size() != rows) continue;
+    std::vector<double> per_segment(seg.size());
+    for (std::size_t k = 0; k < seg.size(); ++k) per_segment[k] = (*r)[static_cast<std::size_t>(seg.contact[k])];
+    const auto u = contacts.units.find(name);
+    grid.cell_data.push_back({name, 1, std::move(per_segment), u == contacts.units.end() ? "" : u->second});
+  }
+  grid.cell_data.push_back({"contact", 1, std::vector<double>(seg.contact.begin(), seg.contact.end()), "1"});
+  return grid;
+}
+
+}  // namespace
+
+std::vector<std::pair<std::filesystem::path, std::string>> checkpoint_vtk(const Checkpoint& c,
+                                                                          const std::filesystem::path& h5) {
+  std::vector<std::pair<std::filesystem::path, std::string>> files;
+  const auto time = c.root.find("time");
+  const double t = time != c.root.end() && std::holds_alternative<double>(time->second) ? std::get<double>(time->second) : 0.0;
+  const std::string stem = h5.stem().string();
+  std::vector<vtk::DataSet> sets;
+  const auto write = [&](const std::string& part, const vtk::Grid& grid) {
+    const std::string file = stem + "-" + part + ".vtu";
+    files.emplace_back(h5.parent_path() / file, vtk::render_vtu(grid));
+    sets.push_back({t, static_cast<int>(sets.size()), part, file});
+  };
+  for (const char* parent : {"state", "peak"}) {
+    const auto grains = c.groups.find(std::string(parent) + "/grains");
+    if (grains == c.groups.end() || !reals(grains->second, "x") || !reals(grains->second, "y")) continue;
+    const std::string prefix = parent == std::string("state") ? "" : "peak-";
+    write(prefix + "grains", grains_grid(grains->second));
+    // The period: the walls' width of /state, the peak's own attribute for /peak.
+    const auto box = c.groups.find(parent == std::string("state") ? "state/walls" : "peak");
+    const auto contacts = c.groups.find(std::string(parent) + "/contacts");
+    if (box == c.groups.end() || contacts == c.groups.end() || !integers(contacts->second, "i") ||
+        !integers(contacts->second, "j"))
+      continue;
+    const auto width = box->second.attributes.find("width");
+    if (width == box->second.attributes.end() || !std::holds_alternative<double>(width->second)) continue;
+    write(prefix + "contacts", contacts_grid(contacts->second, grains->second, std::get<double>(width->second)));
+  }
+  files.emplace_back(std::filesystem::path(h5).replace_extension(".pvd"), vtk::render_pvd(sets));
+  return files;
+}
+
+}  // namespace gs::ckpt

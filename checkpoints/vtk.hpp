@@ -4,7 +4,9 @@
 // ParaView's own VTK readers, which need neither XDMF nor HDF5, and need no compression
 // library to write. Nothing here knows the engine or the checkpoint schema.
 #include <cstdint>
+#include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace gs::ckpt::vtk {
@@ -48,3 +50,20 @@ struct DataSet {
 std::string render_pvd(const std::vector<DataSet>& sets);
 
 }  // namespace gs::ckpt::vtk
+
+namespace gs::ckpt {
+
+struct Checkpoint;
+
+// The checkpoint's VTK sidecar beside `h5` (cycle-NNNN.h5): cycle-NNNN.pvd, one time step (the
+// checkpoint's time) of up to four parts, state/grains, state/contacts, peak/grains and
+// peak/contacts, each a cycle-NNNN-PART.vtu (grains as vertices with their columns as point
+// arrays, velocity and force as vectors; contacts as segments split at the periodic seam):
+// the XDMF sidecar's view for readers that do not take XDMF. Rendered from the checkpoint in
+// memory (the runner does it before the checkpoint moves to its writer), as the files' paths
+// and bytes, the .pvd last: written in this order with write_text_durably, the .pvd names
+// only files that are on disk.
+std::vector<std::pair<std::filesystem::path, std::string>> checkpoint_vtk(const Checkpoint& c,
+                                                                          const std::filesystem::path& h5);
+
+}  // namespace gs::ckpt
