@@ -11,6 +11,7 @@
 #include <fstream>
 #include <future>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <iostream>
 #include <sstream>
@@ -271,12 +272,24 @@ class Driver {
     pending_->step = step;
     // Shared, so that this thread still holds the state if no writer thread can be started.
     auto state = std::make_shared<ckpt::Checkpoint>(std::move(c));
-    auto work = [file = pending_->file, state] {
+    auto work = [file = pending_->file, state, frames = std::move(finished_frames_)] {
+      if (frames) {
+        try {
+          frames->wait();
+        } catch (const ckpt::FramesError& e) {
+          return Outcome{{}, std::string("the cycle's frames were not written: ") + e.what()};
+        }
+      }
       try {
         // The VTK sidecar is rendered before the checkpoint moves to its writer and written
         // once the checkpoint is durable and verified, as the XDMF sidecar is.
         const auto vtk = ckpt::checkpoint_vtk(*state, file);
-        Outcome o{ckpt::write_verified(std::move(*state), file), {}};
+        Outcome o;
+        {
+          // One thread calls HDF5 at a time: the next cycle's frames may be on their way.
+          const std::lock_guard<std::mutex> hdf5(ckpt::hdf5_mutex());
+          o.receipt = ckpt::write_verified(std::move(*state), file);
+        }
         const auto t0 = std::chrono::steady_clock::now();
         for (const auto& [path, bytes] : vtk) ckpt::write_text_durably(path, bytes);
         o.receipt.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -293,22 +306,20 @@ class Driver {
     }
   }
 
-  // Frame p.frame of the cycle under way, at the sample just taken. HDF5 is called by one
-  // thread at a time (Debian's HDF5 is serial): a checkpoint still being written is waited for
-  // (and journaled) first, and the next one starts after the cycle's last frame, which ends it.
+  // Frame p.frame of the cycle under way, at the sample just taken: copied here, written by
+  // the frames' own thread (checkpoints/frames.hpp) while the run goes on.
   void write_frame(const System& s, Protocol& proto, const Progress& p) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (pending_ && !pending_->outcome) pending_->outcome = pending_->future.get();
-    poll();
     const std::int64_t per_branch = cfg_.output.frames_per_branch;
-    if (p.frame == 0 || !frames_ || frames_->cycle() != p.cycle) {
-      frames_.reset();
-      frames_.emplace(dir_, ckpt::FramesInfo{std::string(kProducer), info_.run_id, p.cycle, per_branch});
-    }
+    if (p.frame == 0 || !frames_ || frames_->cycle() != p.cycle)
+      frames_ = std::make_shared<ckpt::FramesWriter>(
+          dir_, ckpt::FramesInfo{std::string(kProducer), info_.run_id, p.cycle, per_branch}, &ckpt::hdf5_mutex());
     frames_->add(capture_frame(s, proto.record().samples.back(), p.phase, p.frame));
     if (p.frame == 2 * per_branch - 1) {
+      // The cycle's checkpoint waits for these frames (start_checkpoint): once it exists, a
+      // resume never reruns the cycle, so its frames must be complete first.
       frames_->finish();
-      frames_.reset();
+      finished_frames_ = std::move(frames_);
     }
     frames_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
@@ -440,9 +451,9 @@ class Driver {
   double persist_seconds_ = 0;     // the run's time at checkpoint boundaries, this process
   double background_seconds_ = 0;  // the writer thread's time, overlapping the run
   double cpu_start_ = 0;           // process CPU seconds when this process's loop began
-  // The frames of the cycle under way, if any (output.frames_per_branch). Declared before
-  // pending_, so that it is closed after a pending checkpoint's writer is done with HDF5.
-  std::optional<ckpt::FramesWriter> frames_;
+  // The frames of the cycle under way, if any (output.frames_per_branch), and those of the
+  // cycle just ended until its checkpoint's writer takes them over.
+  std::shared_ptr<ckpt::FramesWriter> frames_, finished_frames_;
   double frames_seconds_ = 0;  // the run's time writing frames, this process
   std::optional<Pending> pending_;  // the checkpoint being written, if any
   std::string rng_state_;

@@ -8,9 +8,16 @@
 // do not take; with these, its XDMF, Xdmf3ReaderS and Xdmf3ReaderT readers all read the file.
 #include "checkpoints/frames.hpp"
 
+#include <fcntl.h>
 #include <hdf5.h>
+#include <unistd.h>
 
 #include <array>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <optional>
+#include <thread>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -353,25 +360,83 @@ Segments contact_segments(const std::vector<double>& x, const std::vector<double
 
 struct FramesWriter::Impl {
   FramesInfo info;
+  std::mutex* hdf5 = nullptr;
   std::string stem;   // "cycle-0003"
   fs::path dir;       // RUN/frames
   fs::path h5, tmp;
   H5Writer w;
   std::string xmf_frames;            // the temporal collection's children, frame after frame
   std::vector<vtk::DataSet> pvd;
-  std::vector<fs::path> vtu_files;   // to sync before the .pvd names them
   std::int64_t grains = -1;
   struct Row {
     std::int64_t frame, step, phase, contacts, segments;
     double time, eps_yy, sigma_xx, sigma_yy, sigma_xy;
   };
   std::vector<Row> rows;
-  bool finished = false;
+  bool finished = false;  // renamed into place
+
+  // The worker: jobs are frames, and an empty optional for finish().
+  std::mutex m;
+  std::condition_variable changed;
+  std::deque<std::optional<Frame>> jobs;
+  bool busy = false, abandon = false;
+  std::string error;  // the first failure; later jobs are dropped
+  std::thread worker;
+
+  void write(const Frame& f);
+  void close();
+  void run();
+  // The HDF5 part of a job: the file created on first use, under the process's HDF5 lock.
+  template <class F>
+  void with_hdf5(F&& f) {
+    std::unique_lock<std::mutex> lock;
+    if (hdf5) lock = std::unique_lock<std::mutex>(*hdf5);
+    const QuietHdf5 quiet;
+    if (w.f.get() < 0) w.create(tmp);
+    f();
+  }
 };
 
-FramesWriter::FramesWriter(const fs::path& run_dir, FramesInfo info) : impl_(std::make_unique<Impl>()) {
+// A frame copy is ~9 N + 5 C doubles; a few in the queue let the run go on while the worker
+// writes, and bound the memory when the disk is slower than the run.
+constexpr std::size_t kQueuedFrames = 4;
+
+void FramesWriter::Impl::run() {
+  for (;;) {
+    std::optional<Frame> job;
+    {
+      std::unique_lock<std::mutex> lock(m);
+      changed.wait(lock, [&] { return abandon || !jobs.empty(); });
+      if (abandon) return;
+      job = std::move(jobs.front());
+      jobs.pop_front();
+      busy = true;
+    }
+    changed.notify_all();  // room in the queue
+    std::string failure;
+    try {
+      if (job) write(*job);
+      else close();
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+    {
+      std::lock_guard<std::mutex> lock(m);
+      busy = false;
+      if (!failure.empty() && error.empty()) {
+        error = failure;
+        jobs.clear();
+      }
+    }
+    changed.notify_all();
+  }
+}
+
+FramesWriter::FramesWriter(const fs::path& run_dir, FramesInfo info, std::mutex* hdf5)
+    : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.info = std::move(info);
+  m.hdf5 = hdf5;
   m.h5 = frames_path(run_dir, m.info.cycle);
   m.dir = m.h5.parent_path();
   m.stem = m.h5.stem().string();
@@ -385,46 +450,73 @@ FramesWriter::FramesWriter(const fs::path& run_dir, FramesInfo info) : impl_(std
   fs::remove_all(m.dir / m.stem, ec);
   fs::create_directories(m.dir / m.stem, ec);
   if (ec) throw FramesError("frames " + m.h5.string() + ": cannot create " + (m.dir / m.stem).string() + ": " + ec.message());
-  const QuietHdf5 quiet;
-  m.w.create(m.tmp);
+  try {
+    m.worker = std::thread([&m] { m.run(); });
+  } catch (const std::system_error&) {
+    // No thread to be had (a process limit): add() and finish() write in place.
+  }
 }
 
 FramesWriter::~FramesWriter() {
-  if (!impl_ || impl_->finished) return;
-  {
-    const QuietHdf5 quiet;
-    impl_->w.f.close();
+  if (!impl_) return;
+  Impl& m = *impl_;
+  if (m.worker.joinable()) {
+    {
+      std::unique_lock<std::mutex> lock(m.m);
+      // A finished cycle is completed; an unfinished one is dropped where it stands.
+      if (!m.jobs.empty() && !m.jobs.back().has_value()) m.changed.wait(lock, [&] { return m.jobs.empty() && !m.busy; });
+      m.abandon = true;
+    }
+    m.changed.notify_all();
+    m.worker.join();
   }
-  remove_temporary(impl_->tmp);
+  if (m.finished) return;
+  if (m.w.f.get() >= 0) {
+    std::unique_lock<std::mutex> lock;
+    if (m.hdf5) lock = std::unique_lock<std::mutex>(*m.hdf5);
+    const QuietHdf5 quiet;
+    m.w.f.close();
+  }
+  remove_temporary(m.tmp);
 }
 
 std::int64_t FramesWriter::cycle() const { return impl_->info.cycle; }
 
-void FramesWriter::add(const Frame& fr) {
+void FramesWriter::add(Frame f) {
   Impl& m = *impl_;
-  const QuietHdf5 quiet;
+  if (!m.worker.joinable()) return m.write(f);
+  std::unique_lock<std::mutex> lock(m.m);
+  m.changed.wait(lock, [&] { return m.jobs.size() < kQueuedFrames || !m.error.empty(); });
+  if (!m.error.empty()) throw FramesError(m.error);
+  m.jobs.emplace_back(std::move(f));
+  lock.unlock();
+  m.changed.notify_all();
+}
+
+void FramesWriter::finish() {
+  Impl& m = *impl_;
+  if (!m.worker.joinable()) return m.close();
+  {
+    std::lock_guard<std::mutex> lock(m.m);
+    if (!m.error.empty()) throw FramesError(m.error);
+    m.jobs.emplace_back(std::nullopt);
+  }
+  m.changed.notify_all();
+}
+
+void FramesWriter::wait() {
+  Impl& m = *impl_;
+  std::unique_lock<std::mutex> lock(m.m);
+  m.changed.wait(lock, [&] { return (m.jobs.empty() && !m.busy) || !m.error.empty(); });
+  if (!m.error.empty()) throw FramesError(m.error);
+}
+
+void FramesWriter::Impl::write(const Frame& fr) {
+  Impl& m = *this;
   const H5Writer& w = m.w;
   const std::size_t n = fr.grains.x.size();
-  if (m.grains < 0) {
-    m.grains = static_cast<std::int64_t>(n);
-    std::vector<std::int64_t> vertices(n);
-    for (std::size_t k = 0; k < n; ++k) vertices[k] = static_cast<std::int64_t>(k);
-    w.dataset(w.f.get(), "", "/", "grain_vertices", vertices);
-    Handle frames = w.group("/frames");
-  }
-  const std::string name = frame_name(fr.index);
-  const std::string where = "/frames/" + name;
-  {
-    Handle g = w.group(where);
-    w.attribute(g.get(), where, "/frames/NNNN", "frame", fr.index);
-    w.attribute(g.get(), where, "/frames/NNNN", "step", fr.step);
-    w.attribute(g.get(), where, "/frames/NNNN", "time", fr.time);
-    w.attribute(g.get(), where, "/frames/NNNN", "eps_yy", fr.eps_yy);
-    w.attribute(g.get(), where, "/frames/NNNN", "sigma_xx", fr.sigma_xx);
-    w.attribute(g.get(), where, "/frames/NNNN", "sigma_yy", fr.sigma_yy);
-    w.attribute(g.get(), where, "/frames/NNNN", "sigma_xy", fr.sigma_xy);
-    w.attribute(g.get(), where, "/frames/NNNN", "phase", fr.phase);
-  }
+  const Segments seg = contact_segments(fr);
+  const std::size_t ms = seg.size();
   // Grains: vectors as N x 3 with z = 0, what XDMF's Vector and XYZ take as they are.
   const Frame::Grains& gr = fr.grains;
   const auto triples = [n](const std::vector<double>& a, const std::vector<double>& b) {
@@ -438,6 +530,39 @@ void FramesWriter::add(const Frame& fr) {
   };
   const std::vector<double> position = triples(gr.x, gr.y), velocity = triples(gr.vx, gr.vy),
                             force = triples(gr.fx, gr.fy);
+  const Frame::Contacts& c = fr.contacts;
+  std::vector<std::int64_t> connectivity(2 * ms);
+  std::vector<double> seg_fn(ms), seg_ft(ms);
+  for (std::size_t k = 0; k < ms; ++k) {
+    connectivity[2 * k] = static_cast<std::int64_t>(2 * k);
+    connectivity[2 * k + 1] = static_cast<std::int64_t>(2 * k + 1);
+    seg_fn[k] = c.normal_force[static_cast<std::size_t>(seg.contact[k])];
+    seg_ft[k] = c.tangential_force[static_cast<std::size_t>(seg.contact[k])];
+  }
+  const Frame::Walls& wl = fr.walls;
+  const std::vector<double> wall_points = {0.0, wl.y_bottom, 0.0, wl.width, wl.y_bottom, 0.0,
+                                           0.0, wl.y_top,    0.0, wl.width, wl.y_top,    0.0};
+  const std::string name = frame_name(fr.index);
+  const std::string where = "/frames/" + name;
+  with_hdf5([&] {
+  if (m.grains < 0) {
+    m.grains = static_cast<std::int64_t>(n);
+    std::vector<std::int64_t> vertices(n);
+    for (std::size_t k = 0; k < n; ++k) vertices[k] = static_cast<std::int64_t>(k);
+    w.dataset(w.f.get(), "", "/", "grain_vertices", vertices);
+    Handle frames = w.group("/frames");
+  }
+  {
+    Handle g = w.group(where);
+    w.attribute(g.get(), where, "/frames/NNNN", "frame", fr.index);
+    w.attribute(g.get(), where, "/frames/NNNN", "step", fr.step);
+    w.attribute(g.get(), where, "/frames/NNNN", "time", fr.time);
+    w.attribute(g.get(), where, "/frames/NNNN", "eps_yy", fr.eps_yy);
+    w.attribute(g.get(), where, "/frames/NNNN", "sigma_xx", fr.sigma_xx);
+    w.attribute(g.get(), where, "/frames/NNNN", "sigma_yy", fr.sigma_yy);
+    w.attribute(g.get(), where, "/frames/NNNN", "sigma_xy", fr.sigma_xy);
+    w.attribute(g.get(), where, "/frames/NNNN", "phase", fr.phase);
+  }
   {
     const std::string at = where + "/grains";
     Handle g = w.group(at);
@@ -449,7 +574,6 @@ void FramesWriter::add(const Frame& fr) {
     w.dataset(g.get(), at, s, "velocity", velocity, 3);
     w.dataset(g.get(), at, s, "force", force, 3);
   }
-  const Frame::Contacts& c = fr.contacts;
   {
     const std::string at = where + "/contacts";
     Handle g = w.group(at);
@@ -459,16 +583,6 @@ void FramesWriter::add(const Frame& fr) {
     w.dataset(g.get(), at, s, "normal_force", c.normal_force);
     w.dataset(g.get(), at, s, "tangential_force", c.tangential_force);
     w.dataset(g.get(), at, s, "overlap", c.overlap);
-  }
-  const Segments seg = contact_segments(fr);
-  const std::size_t ms = seg.size();
-  std::vector<std::int64_t> connectivity(2 * ms);
-  std::vector<double> seg_fn(ms), seg_ft(ms);
-  for (std::size_t k = 0; k < ms; ++k) {
-    connectivity[2 * k] = static_cast<std::int64_t>(2 * k);
-    connectivity[2 * k + 1] = static_cast<std::int64_t>(2 * k + 1);
-    seg_fn[k] = c.normal_force[static_cast<std::size_t>(seg.contact[k])];
-    seg_ft[k] = c.tangential_force[static_cast<std::size_t>(seg.contact[k])];
   }
   {
     const std::string at = where + "/segments";
@@ -480,9 +594,6 @@ void FramesWriter::add(const Frame& fr) {
     w.dataset(g.get(), at, s, "normal_force", seg_fn);
     w.dataset(g.get(), at, s, "tangential_force", seg_ft);
   }
-  const Frame::Walls& wl = fr.walls;
-  const std::vector<double> wall_points = {0.0, wl.y_bottom, 0.0, wl.width, wl.y_bottom, 0.0,
-                                           0.0, wl.y_top,    0.0, wl.width, wl.y_top,    0.0};
   {
     const std::string at = where + "/walls";
     Handle g = w.group(at);
@@ -497,6 +608,7 @@ void FramesWriter::add(const Frame& fr) {
     w.dataset(g.get(), at, s, "points", wall_points, 3);
     w.dataset(g.get(), at, s, "normal_force", std::vector<double>{wl.force_bottom, wl.force_top});
   }
+  });
   m.rows.push_back({fr.index, fr.step, fr.phase == "loading" ? 1 : 2, static_cast<std::int64_t>(c.i.size()),
                     static_cast<std::int64_t>(ms), fr.time, fr.eps_yy, fr.sigma_xx, fr.sigma_yy, fr.sigma_xy});
 
@@ -568,15 +680,13 @@ void FramesWriter::add(const Frame& fr) {
   for (int p = 0; p < 3; ++p) {
     const std::string file = vtu_name(m.stem, fr.index, parts[p].first);
     write_file(m.dir / file, vtk::render_vtu(*parts[p].second));
-    m.vtu_files.push_back(m.dir / file);
     m.pvd.push_back({fr.time, p, parts[p].first, file});
   }
 }
 
-void FramesWriter::finish() {
-  Impl& m = *impl_;
-  {
-    const QuietHdf5 quiet;
+void FramesWriter::Impl::close() {
+  Impl& m = *this;
+  with_hdf5([&] {
     const H5Writer& w = m.w;
     const hid_t root = w.f.get();
     w.attribute(root, "/", "/", "format", std::string(kFramesFormatName));
@@ -608,16 +718,23 @@ void FramesWriter::finish() {
     g.close();
     m.w.ok(H5Fflush(root, H5F_SCOPE_GLOBAL), "/", "cannot flush");
     m.w.ok(m.w.f.close(), "/", "cannot close");
-  }
+  });
   // Data before names: the .h5 and the .vtu files are on disk before the .xmf and .pvd that
-  // open them exist.
+  // open them exist. One syncfs(2) of the file system that holds them, not an fsync per file:
+  // each fsync is a journal commit (ext4: ~2.5 ms), and a cycle of 50 frames per branch has
+  // 300 .vtu files.
   const auto sync = [&](const fs::path& p, bool directory) {
     if (sync_path(p, directory) != SyncStep::Done)
       throw FramesError("frames " + m.h5.string() + ": cannot sync " + p.string() + ": " + std::strerror(errno));
   };
-  sync(m.tmp, false);
-  for (const fs::path& p : m.vtu_files) sync(p, false);
-  sync(m.dir / m.stem, true);
+  {
+    const int fd = ::open(m.tmp.c_str(), O_RDONLY | O_CLOEXEC);
+    const int synced = fd < 0 ? -1 : ::syncfs(fd);
+    const int saved = errno;
+    if (fd >= 0) ::close(fd);
+    errno = saved;
+    if (synced != 0) throw FramesError("frames " + m.h5.string() + ": cannot sync its file system: " + std::strerror(errno));
+  }
   std::error_code ec;
   fs::rename(m.tmp, m.h5, ec);
   if (ec) throw FramesError("frames " + m.h5.string() + ": cannot rename " + m.tmp.string() + ": " + ec.message());
@@ -647,6 +764,15 @@ std::string frames_schema_markdown() {
            (f.kind == Kind::Column ? "dataset" : "attribute") + " | " + f.type + " | " + f.unit + " | " + f.meaning +
            " |\n";
   return out;
+}
+
+}  // namespace gs::ckpt
+
+namespace gs::ckpt {
+
+std::mutex& hdf5_mutex() {
+  static std::mutex m;
+  return m;
 }
 
 }  // namespace gs::ckpt

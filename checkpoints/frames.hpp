@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -73,23 +74,35 @@ class FramesError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The frames of one cycle, written as they come. Not thread-safe, and it calls HDF5: the
-// caller makes sure no other thread calls HDF5 meanwhile (Debian's HDF5 is serial).
+// Debian's HDF5 is built without its thread-safety option, so the threads of one process that
+// call it take turns: the frames' worker takes this lock around its HDF5 calls, and so does
+// whoever calls HDF5 in another thread meanwhile (the runner's checkpoint writer).
+std::mutex& hdf5_mutex();
+
+// The frames of one cycle, written by a thread of their own as they come, so that the run
+// goes on meanwhile: add() queues a copy (and waits only while a few frames are queued
+// already); the worker writes them in order, then finish()'s index and names.
 class FramesWriter {
  public:
   // Starts cycle info.cycle of RUN: removes what an earlier attempt at that cycle left (its
-  // .h5, .xmf, .pvd and .vtu files, which this one rewrites) and opens the .h5.tmp.
-  FramesWriter(const std::filesystem::path& run_dir, FramesInfo info);
-  ~FramesWriter();  // unfinished: the .tmp is closed and removed
+  // .h5, .xmf, .pvd and .vtu files, which this one rewrites). The worker's HDF5 calls take
+  // `hdf5` when given (hdf5_mutex()).
+  FramesWriter(const std::filesystem::path& run_dir, FramesInfo info, std::mutex* hdf5 = nullptr);
+  // Waits for a finish() queued to be done; an unfinished cycle is dropped where it stands
+  // and its .tmp removed.
+  ~FramesWriter();
   FramesWriter(const FramesWriter&) = delete;
   FramesWriter& operator=(const FramesWriter&) = delete;
 
   std::int64_t cycle() const;
-  // Writes frame f into the .h5 and its .vtu files. Frames come in index order.
-  void add(const Frame& f);
-  // Writes the index, closes, syncs and renames the .h5, then writes the .xmf and the .pvd
+  // Queues frame f for the .h5 and its .vtu files; frames come in index order. Throws the
+  // FramesError of an earlier frame that failed.
+  void add(Frame f);
+  // Queues the end: the index, the .h5 closed, synced and renamed, then the .xmf and the .pvd
   // (atomic and durable: checkpoints/persist.hpp).
   void finish();
+  // Until everything queued is written (any thread); throws the worker's FramesError.
+  void wait();
 
  private:
   struct Impl;

@@ -40,22 +40,30 @@ std::string shortest(double v) {
   return std::string(text, r.ptr);
 }
 
-// The appended block and the offsets into it, array after array.
+// The appended block, laid out before it is written: each array's offset (from the byte after
+// the underscore) is known while the XML is written, and the bytes are copied once, straight
+// into the file's text.
 class Appended {
  public:
-  // Adds an array's bytes; returns its offset (from the byte after the underscore).
   template <class T>
   std::size_t add(const std::vector<T>& v) {
-    const std::size_t at = bytes_.size();
-    const std::uint64_t n = v.size() * sizeof(T);
-    bytes_.append(reinterpret_cast<const char*>(&n), sizeof n);
-    if (n) bytes_.append(reinterpret_cast<const char*>(v.data()), n);
+    const std::size_t at = size_;
+    blocks_.push_back({reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T)});
+    size_ += sizeof(std::uint64_t) + v.size() * sizeof(T);
     return at;
   }
-  const std::string& bytes() const { return bytes_; }
+  std::size_t size() const { return size_; }
+  void append_to(std::string& out) const {
+    for (const auto& [data, bytes] : blocks_) {
+      const std::uint64_t n = bytes;
+      out.append(reinterpret_cast<const char*>(&n), sizeof n);
+      if (bytes) out.append(data, bytes);
+    }
+  }
 
  private:
-  std::string bytes_;
+  std::vector<std::pair<const char*, std::size_t>> blocks_;
+  std::size_t size_ = 0;
 };
 
 void data_array(std::string& out, const char* type, const std::string& name, int components, std::size_t offset,
@@ -111,7 +119,8 @@ std::string render_vtu(const Grid& g) {
   data_array(out, "Int64", "offsets", 1, data.add(g.offsets), "");
   data_array(out, "UInt8", "types", 1, data.add(g.types), "");
   out += "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n  <AppendedData encoding=\"raw\">\n   _";
-  out += data.bytes();
+  out.reserve(out.size() + data.size() + 64);
+  data.append_to(out);
   out += "\n  </AppendedData>\n</VTKFile>\n";
   return out;
 }
