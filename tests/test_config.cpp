@@ -106,8 +106,8 @@ TEST(Config, EveryKeyHasAUnitRangeAndMeaning) {
 }
 
 TEST(Config, TableCoversEveryFieldOfConfig) {
-  // Config has 49 fields (9 sections); a field without a row would never be read or written.
-  EXPECT_EQ(parameter_table().size(), 49u);
+  // Config has 50 fields (10 sections); a field without a row would never be read or written.
+  EXPECT_EQ(parameter_table().size(), 50u);
   std::set<std::string> keys;
   for (const ParameterInfo& p : parameter_table()) keys.insert(p.key);
   EXPECT_EQ(keys.size(), parameter_table().size()) << "duplicate keys";
