@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "checkpoints/segments.hpp"
+
 namespace gs::ckpt {
 
 inline constexpr const char* kFramesFormatName = "granular-solids-frames";
@@ -46,18 +48,7 @@ struct Frame {
   } contacts;
 };
 
-// The segments that draw the contacts: one from grain j's centre to grain i's, or, for a
-// contact across the periodic seam in x, two: from each grain's centre to the seam on its own
-// side, so that no segment crosses the box. points: x y z of both ends, segment after
-// segment; contact: the contact each segment draws.
-struct Segments {
-  std::vector<double> points;
-  std::vector<std::int64_t> contact;
-  std::size_t size() const { return contact.size(); }
-};
-// Contacts (i[c], j[c]) of grains at (x, y) in a box of period `width`.
-Segments contact_segments(const std::vector<double>& x, const std::vector<double>& y,
-                          const std::vector<std::int64_t>& i, const std::vector<std::int64_t>& j, double width);
+// The segments that draw the frame's contacts (checkpoints/segments.hpp).
 inline Segments contact_segments(const Frame& f) {
   return contact_segments(f.grains.x, f.grains.y, f.contacts.i, f.contacts.j, f.walls.width);
 }

@@ -6,7 +6,8 @@
 #include "checkpoints/vtk.hpp"
 
 #include "checkpoints/checkpoint.hpp"
-#include "checkpoints/frames.hpp"
+#include "checkpoints/names.hpp"
+#include "checkpoints/segments.hpp"
 
 #include <bit>
 #include <charconv>
@@ -162,26 +163,37 @@ std::vector<double> triples(const std::vector<double>& a, const std::vector<doub
   return v;
 }
 
-// Grains as vertex cells: every float64 column of the table a point array, (vx, vy) and
-// (fx, fy) as the vectors velocity and force.
+namespace st = names::state;
+namespace pk = names::peak;
+
+// Grains as vertex cells: every other column of the table a point array, (vx, vy) and
+// (fx, fy) as the vectors velocity and force. The /state and /peak tables spell x and y alike.
 vtk::Grid grains_grid(const Group& g) {
-  const std::vector<double>& x = *reals(g, "x");
-  const std::vector<double>& y = *reals(g, "y");
+  const std::vector<double>& x = *reals(g, st::grains::x);
+  const std::vector<double>& y = *reals(g, st::grains::y);
   vtk::Grid grid;
   grid.points = triples(x, y);
   for (std::size_t k = 0; k < x.size(); ++k) grid.add_cell(vtk::kVertex, {static_cast<std::int64_t>(k)});
-  const auto unit = [&](const char* name) {
+  const auto unit = [&](const std::string& name) {
     const auto u = g.units.find(name);
     return u == g.units.end() ? std::string() : u->second;
   };
+  const std::tuple<const char*, const char*, const char*> vectors[] = {
+      {"velocity", st::grains::vx, st::grains::vy}, {"force", st::grains::fx, st::grains::fy}};
+  const auto in_vector = [&](const std::string& name) {
+    if (name == st::grains::x || name == st::grains::y) return true;
+    for (const auto& [v, a, b] : vectors)
+      if (name == a || name == b) return true;
+    return false;
+  };
   for (const auto& [name, column] : g.columns) {
-    if (name == "x" || name == "y" || name == "vx" || name == "vy" || name == "fx" || name == "fy") continue;
+    if (in_vector(name)) continue;
     if (const auto* r = std::get_if<std::vector<double>>(&column); r && r->size() == x.size())
-      grid.point_data.push_back({name, 1, *r, unit(name.c_str())});
+      grid.point_data.push_back({name, 1, *r, unit(name)});
     else if (const auto* i = std::get_if<std::vector<std::int64_t>>(&column); i && i->size() == x.size())
-      grid.point_data.push_back({name, 1, std::vector<double>(i->begin(), i->end()), unit(name.c_str())});
+      grid.point_data.push_back({name, 1, std::vector<double>(i->begin(), i->end()), unit(name)});
   }
-  for (const auto& [name, a, b] : {std::tuple{"velocity", "vx", "vy"}, std::tuple{"force", "fx", "fy"}})
+  for (const auto& [name, a, b] : vectors)
     if (reals(g, a) && reals(g, b) && reals(g, a)->size() == x.size())
       grid.point_data.push_back({name, 3, triples(*reals(g, a), *reals(g, b)), unit(a)});
   return grid;
@@ -189,16 +201,16 @@ vtk::Grid grains_grid(const Group& g) {
 
 // Contacts as their segments, each with its contact's float64 columns as cell arrays.
 vtk::Grid contacts_grid(const Group& contacts, const Group& grains, double width) {
-  const Segments seg = contact_segments(*reals(grains, "x"), *reals(grains, "y"), *integers(contacts, "i"),
-                                        *integers(contacts, "j"), width);
+  const std::vector<std::int64_t>& ci = *integers(contacts, st::contacts::i);
+  const Segments seg = contact_segments(*reals(grains, st::grains::x), *reals(grains, st::grains::y), ci,
+                                        *integers(contacts, st::contacts::j), width);
   vtk::Grid grid;
   grid.points = seg.points;
   for (std::size_t k = 0; k < seg.size(); ++k)
     grid.add_cell(vtk::kLine, {static_cast<std::int64_t>(2 * k), static_cast<std::int64_t>(2 * k + 1)});
-  const std::size_t rows = integers(contacts, "i")->size();
   for (const auto& [name, column] : contacts.columns) {
     const auto* r = std::get_if<std::vector<double>>(&column);
-    if (!r || r->size() != rows) continue;
+    if (!r || r->size() != ci.size()) continue;
     std::vector<double> per_segment(seg.size());
     for (std::size_t k = 0; k < seg.size(); ++k) per_segment[k] = (*r)[static_cast<std::size_t>(seg.contact[k])];
     const auto u = contacts.units.find(name);
@@ -208,13 +220,27 @@ vtk::Grid contacts_grid(const Group& contacts, const Group& grains, double width
   return grid;
 }
 
+// The drawn tables of a checkpoint: the .vtu part names and where their data is.
+struct Part {
+  const char* prefix;          // of the .vtu part names
+  const char* grains;          // group keys
+  const char* contacts;
+  const char* box;             // the group whose attribute `width` is the period
+  const char* width;
+};
+constexpr Part kParts[] = {
+    {"", st::grains::kGroup, st::contacts::kGroup, st::walls::kGroup, st::walls::width},
+    {"peak-", pk::grains::kGroup, pk::contacts::kGroup, pk::kGroup, pk::width},
+};
+
 }  // namespace
 
 std::vector<std::pair<std::filesystem::path, std::string>> checkpoint_vtk(const Checkpoint& c,
                                                                           const std::filesystem::path& h5) {
   std::vector<std::pair<std::filesystem::path, std::string>> files;
-  const auto time = c.root.find("time");
-  const double t = time != c.root.end() && std::holds_alternative<double>(time->second) ? std::get<double>(time->second) : 0.0;
+  const auto time = c.root.find(names::root::time);
+  const double t =
+      time != c.root.end() && std::holds_alternative<double>(time->second) ? std::get<double>(time->second) : 0.0;
   const std::string stem = h5.stem().string();
   std::vector<vtk::DataSet> sets;
   const auto write = [&](const std::string& part, const vtk::Grid& grid) {
@@ -222,20 +248,20 @@ std::vector<std::pair<std::filesystem::path, std::string>> checkpoint_vtk(const 
     files.emplace_back(h5.parent_path() / file, vtk::render_vtu(grid));
     sets.push_back({t, static_cast<int>(sets.size()), part, file});
   };
-  for (const char* parent : {"state", "peak"}) {
-    const auto grains = c.groups.find(std::string(parent) + "/grains");
-    if (grains == c.groups.end() || !reals(grains->second, "x") || !reals(grains->second, "y")) continue;
-    const std::string prefix = parent == std::string("state") ? "" : "peak-";
-    write(prefix + "grains", grains_grid(grains->second));
-    // The period: the walls' width of /state, the peak's own attribute for /peak.
-    const auto box = c.groups.find(parent == std::string("state") ? "state/walls" : "peak");
-    const auto contacts = c.groups.find(std::string(parent) + "/contacts");
-    if (box == c.groups.end() || contacts == c.groups.end() || !integers(contacts->second, "i") ||
-        !integers(contacts->second, "j"))
+  for (const Part& p : kParts) {
+    const auto grains = c.groups.find(p.grains);
+    if (grains == c.groups.end() || !reals(grains->second, st::grains::x) || !reals(grains->second, st::grains::y))
       continue;
-    const auto width = box->second.attributes.find("width");
+    write(std::string(p.prefix) + "grains", grains_grid(grains->second));
+    const auto box = c.groups.find(p.box);
+    const auto contacts = c.groups.find(p.contacts);
+    if (box == c.groups.end() || contacts == c.groups.end() || !integers(contacts->second, st::contacts::i) ||
+        !integers(contacts->second, st::contacts::j))
+      continue;
+    const auto width = box->second.attributes.find(p.width);
     if (width == box->second.attributes.end() || !std::holds_alternative<double>(width->second)) continue;
-    write(prefix + "contacts", contacts_grid(contacts->second, grains->second, std::get<double>(width->second)));
+    write(std::string(p.prefix) + "contacts",
+          contacts_grid(contacts->second, grains->second, std::get<double>(width->second)));
   }
   files.emplace_back(std::filesystem::path(h5).replace_extension(".pvd"), vtk::render_pvd(sets));
   return files;
