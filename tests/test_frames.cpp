@@ -257,6 +257,35 @@ TEST(Frames, AResumedRunWritesTheSameFramesAndCheckpoints) {
   fs::remove_all(cut);
 }
 
+TEST(Frames, FramesThatCannotBeWrittenEndTheRunWithExitOneAndItResumes) {
+  const fs::path run = fresh_dir("frames-blocked"), whole = fresh_dir("frames-unblocked");
+  gs::Config c = frames_config(4);
+  ASSERT_EQ(gs::run_new(c, whole, quiet()), 0);
+  ASSERT_EQ(gs::run_new(c, run, quiet(1, 1)), 0);
+  // RUN/frames a file: cycle 2's frames have nowhere to go.
+  fs::remove_all(run / ckpt::kFramesDir);
+  std::ofstream(run / ckpt::kFramesDir) << "in the way\n";
+  EXPECT_EQ(gs::resume_run(run, quiet()), 1);
+  EXPECT_EQ(gs::test::checkpoint_digests(run).size(), 2u) << "cycle 2's checkpoint waits for its frames";
+  const std::string journal = slurp(run / ckpt::kJournalFile);
+  EXPECT_NE(journal.find("\"event\":\"run_failed\""), std::string::npos) << journal;
+  EXPECT_NE(journal.find("frames"), std::string::npos) << journal;
+  // Out of the way, the run resumes from checkpoint 1 and ends as if nothing had happened.
+  fs::remove(run / ckpt::kFramesDir);
+  ASSERT_EQ(gs::resume_run(run, quiet()), 0);
+  EXPECT_EQ(gs::test::checkpoint_digests(run), gs::test::checkpoint_digests(whole));
+  const auto a = frame_files(whole), b = frame_files(run);
+  EXPECT_EQ(b.count("cycle-0001.h5"), 0u) << "cycle 1's frames went with the directory";
+  for (const auto& [name, bytes] : b) {
+    const auto it = a.find(name);
+    ASSERT_NE(it, a.end()) << name;
+    EXPECT_TRUE(it->second == bytes) << name << " differs";
+  }
+  EXPECT_EQ(b.size(), 3u + 8 * 3) << "cycle 2's frames";
+  fs::remove_all(run);
+  fs::remove_all(whole);
+}
+
 TEST(Frames, AContactAcrossThePeriodicSeamIsDrawnAsTwoSegmentsInsideTheBox) {
   ckpt::Frame f;
   f.walls.width = 1.0;
