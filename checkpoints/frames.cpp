@@ -31,6 +31,7 @@
 #include "checkpoints/run_directory.hpp"
 #include "checkpoints/segments.hpp"
 #include "checkpoints/vtk.hpp"
+#include "checkpoints/xml_text.hpp"
 
 namespace fs = std::filesystem;
 
@@ -256,26 +257,6 @@ struct H5Writer {
 
 // ------------------------------------------------------------------------------------------
 // Text.
-
-std::string escape_xml(const std::string& s) {
-  std::string out;
-  for (char ch : s) {
-    switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += ch;
-    }
-  }
-  return out;
-}
-
-std::string shortest(double v) {
-  char text[32];
-  const auto r = std::to_chars(text, text + sizeof text, v);
-  return std::string(text, r.ptr);
-}
 
 std::string frame_name(std::int64_t index) {
   char buf[32];

@@ -8,6 +8,7 @@
 #include "checkpoints/checkpoint.hpp"
 #include "checkpoints/names.hpp"
 #include "checkpoints/segments.hpp"
+#include "checkpoints/xml_text.hpp"
 
 #include <bit>
 #include <charconv>
@@ -19,27 +20,6 @@ static_assert(std::endian::native == std::endian::little, "the VTK files are wri
 
 namespace gs::ckpt::vtk {
 namespace {
-
-std::string escape_xml(const std::string& s) {
-  std::string out;
-  for (char ch : s) {
-    switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += ch;
-    }
-  }
-  return out;
-}
-
-// Shortest text that reads back as the same double (the times of a .pvd).
-std::string shortest(double v) {
-  char text[32];
-  const auto r = std::to_chars(text, text + sizeof text, v);
-  return std::string(text, r.ptr);
-}
 
 // The appended block, laid out before it is written: each array's offset (from the byte after
 // the underscore) is known while the XML is written, and the bytes are copied once, straight

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "checkpoints/names.hpp"
+#include "checkpoints/xml_text.hpp"
 
 namespace gs::ckpt {
 namespace {
@@ -40,27 +41,6 @@ constexpr Drawn kDrawn[] = {
     {peak::grains::kGroup, peak::grains::x, peak::grains::y, peak::contacts::kGroup, peak::contacts::i,
      peak::contacts::j},
 };
-
-std::string escape_xml(const std::string& s) {
-  std::string out;
-  for (char ch : s) {
-    switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += ch;
-    }
-  }
-  return out;
-}
-
-std::string shortest(double v) {
-  char text[32];
-  const auto r = std::to_chars(text, text + sizeof text, v);
-  return std::string(text, r.ptr);
-}
 
 std::size_t length(const Column& c) {
   return std::visit([](const auto& v) { return v.size(); }, c);
