@@ -3,10 +3,13 @@
 // same number of steps), so that scripts/bench can run both side by side.
 //
 //   build/benchmarks/bench_run CHECKPOINT [--steps N] [--threads T] [--wall-speed V]
-//                              [--friction MU] [--tile K] [--order random|z] [--batch B] [--json]
+//                              [--friction MU] [--skin S] [--tile K] [--order random|z] [--batch B]
+//                              [--json]
 //
 // Both walls close at V [m/s] (default 0.05, as in bench_step and the peer benchmarks) with
-// friction MU (default: the checkpoint's contact.friction). --tile K replicates the packing K
+// friction MU (default: the checkpoint's contact.friction). --skin S sets the Verlet skin to S
+// Rav (default: the checkpoint's neighbors.skin); a listed pair apart adds nothing, so the skin
+// changes the speed, not the bits (Skin.ChangesTheListButNoBitOfTheState). --tile K replicates the packing K
 // times along x in memory (LAMMPS: replicate K 1 1); the copies start without contact history,
 // like LAMMPS after read_data. --order renumbers the grains first (history kept): random (a
 // fixed shuffle: what an unsorted large packing gives) or z (sim/generate.hpp's Z order, as a
@@ -40,10 +43,11 @@
 namespace {
 
 constexpr const char* kUsage =
-    "bench_run CHECKPOINT [--steps N] [--threads T] [--wall-speed V] [--friction MU] [--tile K]\n"
-    "          [--order random|z] [--batch B] [--json]\n"
+    "bench_run CHECKPOINT [--steps N] [--threads T] [--wall-speed V] [--friction MU] [--skin S]\n"
+    "          [--tile K] [--order random|z] [--batch B] [--json]\n"
     "Times N velocity-Verlet steps of a checkpoint's state with both walls closing at V m/s (default\n"
-    "0.05) and prints grain-steps/s, the wall loads [N/m] and the stress [Pa] at the end. --tile K\n"
+    "0.05) and prints grain-steps/s, the wall loads [N/m] and the stress [Pa] at the end. --skin S: the\n"
+    "Verlet skin in Rav (default: the checkpoint's). --tile K\n"
     "replicates the packing K times along x (as LAMMPS's replicate K 1 1). --order renumbers the grains\n"
     "first: random (a fixed shuffle) or z (Z order, as a new run sorts its packing). --batch B: steps per\n"
     "call of the step loop (default 500, as between a run's samples; 1: one call per step, the same bits).\n"
@@ -151,7 +155,7 @@ int main(int argc, char** argv) {
   long long steps = 1000;
   int threads = 1, tile = 1;
   long long batch = 500;
-  double wall_speed = 0.05, friction = -1.0;
+  double wall_speed = 0.05, friction = -1.0, skin = -1.0;
   bool json = false;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
@@ -170,6 +174,7 @@ int main(int argc, char** argv) {
     else if (arg == "--tile") tile = std::atoi(value());
     else if (arg == "--wall-speed") wall_speed = std::atof(value());
     else if (arg == "--friction") friction = std::atof(value());
+    else if (arg == "--skin") skin = std::atof(value());
     else if (arg == "--order") order = value();
     else if (arg == "--batch") batch = std::atoll(value());
     else if (arg == "--json") json = true;
@@ -190,6 +195,10 @@ int main(int argc, char** argv) {
     const gs::Config cfg = gs::parse_config(std::get<std::string>(c.root.at(config)), checkpoint + ":/" + config);
     s = gs::restore(std::move(c), cfg, checkpoint).system;
     s.mu = friction >= 0.0 ? friction : cfg.contact.friction;
+    if (skin > 0.0) {
+      s.model.skin *= skin / cfg.neighbors.skin;
+      gs::build_neighbors(s);
+    }
     if (tile > 1) s = tiled(s, tile);
     if (order == "random" || order == "z") {
       std::vector<std::size_t> perm(s.grains.size());

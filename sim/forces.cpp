@@ -22,7 +22,9 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <numeric>
 #include <stdexcept>
@@ -119,7 +121,7 @@ template <bool kStoreForces>
                           const double* __restrict VY, const double* __restrict RW, const double* __restrict RSUM,
                           const double* __restrict CRIT, double* __restrict SPRING, double* __restrict FN,
                           double* __restrict FT, double* __restrict OV, const PairLaw k, std::size_t p0, std::size_t p1,
-                          double* __restrict bfx, double* __restrict bfy, double* __restrict bft) {
+                          double* __restrict bf, double* __restrict bft) {
   const double W = k.width;
   const double kn = k.kn, kt = k.kt, mu = k.mu, dt = k.dt, inv_kt = 1.0 / k.kt;
   const double gn0 = k.gamma_n0, gt0 = k.gamma_t0, tfrac = k.tfrac;
@@ -152,8 +154,8 @@ template <bool kStoreForces>
       FN[p] = fn;
       FT[p] = ft;
     }
-    bfx[q] = pair_fx(fn, ft, n);
-    bfy[q] = pair_fy(fn, ft, n);
+    bf[2 * q] = pair_fx(fn, ft, n);
+    bf[2 * q + 1] = pair_fy(fn, ft, n);
     bft[q] = ft;
   }
 }
@@ -166,8 +168,8 @@ using PairChunkNoOutputs = Kernel<&pair_chunk_body<false>>;
 
 // The same outputs under Hertz-Mindlin (scalar): the law needs the pair's previous overlap,
 // its R* and m* (hertz_mindlin.hpp). Apart pairs: no force, history erased.
-void pair_chunk_hertz(System& s, const HertzMindlinLaw& law, std::size_t p0, std::size_t p1, double* __restrict bfx,
-                      double* __restrict bfy, double* __restrict bft) {
+void pair_chunk_hertz(System& s, const HertzMindlinLaw& law, std::size_t p0, std::size_t p1, double* __restrict bf,
+                      double* __restrict bft) {
   const Grains& g = s.grains;
   PairList& pl = s.pairs;
   for (std::size_t p = p0; p < p1; ++p) {
@@ -180,7 +182,7 @@ void pair_chunk_hertz(System& s, const HertzMindlinLaw& law, std::size_t p0, std
       pl.spring[p] = 0.0;
       pl.fn[p] = pl.ft[p] = 0.0;
       pl.overlap[p] = rsum - d;
-      bfx[q] = bfy[q] = bft[q] = 0.0;
+      bf[2 * q] = bf[2 * q + 1] = bft[q] = 0.0;
       continue;
     }
     const double spin = g.radius[a] * g.omega[a] + g.radius[b] * g.omega[b];
@@ -191,36 +193,44 @@ void pair_chunk_hertz(System& s, const HertzMindlinLaw& law, std::size_t p0, std
     pl.fn[p] = f.fn;
     pl.ft[p] = f.ft;
     pl.overlap[p] = k.overlap;
-    bfx[q] = pair_fx(f.fn, f.ft, n);
-    bfy[q] = pair_fy(f.fn, f.ft, n);
+    bf[2 * q] = pair_fx(f.fn, f.ft, n);
+    bf[2 * q + 1] = pair_fy(f.fn, f.ft, n);
     bft[q] = f.ft;
   }
 }
 
 // Each grain k of [k0, k1) sums the tile's buffered pair forces of its entries (StepPlan::own
 // or own16: 2q + 1 where k is the pair's j, 2q where it is i) in registers and writes its
-// force and torque once.
+// force and torque once. A pair's (fx, fy) is one 16-byte vector: one load, one sign flip and
+// one addition for both components, the same additions as two scalar ones.
+using Vec2 = double __attribute__((vector_size(16)));
+using Bits2 = std::uint64_t __attribute__((vector_size(16)));
+constexpr std::uint64_t kSign = std::uint64_t{1} << 63;
+constexpr Bits2 kFlip[2] = {{0, 0}, {kSign, kSign}};  // by the entry's low bit: i, j
+
 template <class Entry>
 inline void grain_sums(const Entry* __restrict own, const std::int32_t* __restrict own_start,
-                       const double* __restrict r, const double* __restrict bfx, const double* __restrict bfy,
-                       const double* __restrict bft, double* __restrict fx, double* __restrict fy,
-                       double* __restrict tq, std::size_t k0, std::size_t k1) {
+                       const double* __restrict r, const double* __restrict bf, const double* __restrict bft,
+                       double* __restrict fx, double* __restrict fy, double* __restrict tq, std::size_t k0,
+                       std::size_t k1) {
   for (std::size_t k = k0; k < k1; ++k) {
-    double ax = 0.0, ay = 0.0, at = 0.0;
+    Vec2 a = {0.0, 0.0};
+    double at = 0.0;
     const double rk = r[k];
     for (std::int32_t e = own_start[k]; e < own_start[k + 1]; ++e) {
       const auto q = static_cast<std::size_t>(own[e] >> 1);
-      double vx = bfx[q], vy = bfy[q];
-      if (own[e] & 1) {  // k is j: the opposite force (a - b is a + (-b), bit for bit)
-        vx = -vx;
-        vy = -vy;
-      }
-      ax += vx;
-      ay += vy;
+      // Where k is the pair's j, the opposite force (a - b is a + (-b), bit for bit): the sign
+      // bits flipped by an xor, not a branch, which the mix of i and j entries would mispredict.
+      Bits2 f;
+      std::memcpy(&f, bf + 2 * q, sizeof f);
+      f ^= kFlip[own[e] & 1];
+      Vec2 v;
+      std::memcpy(&v, &f, sizeof v);
+      a += v;
       at -= rk * bft[q];  // torque -r ft on both grains of the pair
     }
-    fx[k] = ax;
-    fy[k] = ay;
+    fx[k] = a[0];
+    fy[k] = a[1];
     tq[k] = at;
   }
 }
@@ -248,16 +258,15 @@ void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t 
   // The tile's buffers: about 2.5 pairs per grain, 60 KiB for a tile of 1024 grains (in L2).
   thread_local Column<double> buffers;
   if (buffers.size() < 3 * np) buffers.resize(3 * np);
-  double* __restrict bfx = buffers.data();
-  double* __restrict bfy = bfx + np;
-  double* __restrict bft = bfy + np;
+  double* __restrict bf = buffers.data();  // (fx, fy) of pair q at 2q, 2q + 1
+  double* __restrict bft = bf + 2 * np;
   PairList& pl = s.pairs;
   if constexpr (std::is_same_v<Law, LinearLaw>) {
     (store_forces ? PairChunk::version() : PairChunkNoOutputs::version())(
         I, J, g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), s.r_omega.data(), pl.rsum.data(), pl.crit.data(),
-        pl.spring.data(), pl.fn.data(), pl.ft.data(), pl.overlap.data(), pair_law, pb, pe, bfx, bfy, bft);
+        pl.spring.data(), pl.fn.data(), pl.ft.data(), pl.overlap.data(), pair_law, pb, pe, bf, bft);
   } else {
-    pair_chunk_hertz(s, law, pb, pe, bfx, bfy, bft);
+    pair_chunk_hertz(s, law, pb, pe, bf, bft);
   }
   // Pairs shared with a later tile: their forces wait for phase B.
   double* __restrict cross_force = s.cross_force.data();
@@ -265,14 +274,14 @@ void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t 
   const auto slot_end = static_cast<std::size_t>(plan.cross_slot_start[t + 1]);
   for (auto slot = static_cast<std::size_t>(plan.cross_slot_start[t]); slot < slot_end; ++slot) {
     const auto q = static_cast<std::size_t>(cross_q[slot]);
-    cross_force[3 * slot] = bfx[q];
-    cross_force[3 * slot + 1] = bfy[q];
+    cross_force[3 * slot] = bf[2 * q];
+    cross_force[3 * slot + 1] = bf[2 * q + 1];
     cross_force[3 * slot + 2] = bft[q];
   }
   if (plan.own16.empty())
-    grain_sums(plan.own.data(), plan.own_start.data(), r, bfx, bfy, bft, fx, fy, tq, k0, k1);
+    grain_sums(plan.own.data(), plan.own_start.data(), r, bf, bft, fx, fy, tq, k0, k1);
   else
-    grain_sums(plan.own16.data(), plan.own_start.data(), r, bfx, bfy, bft, fx, fy, tq, k0, k1);
+    grain_sums(plan.own16.data(), plan.own_start.data(), r, bf, bft, fx, fy, tq, k0, k1);
 }
 
 // How many wall candidates ahead phase B asks for their cache lines.

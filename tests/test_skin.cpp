@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "sim/kicks.hpp"
@@ -79,6 +80,45 @@ TEST(SkinWatch, BatchesRebuildAtTheStepsSingleStepsDo) {
     const double dy = batched.grains.y[k] - batched.y_ref[k];
     EXPECT_LE(std::sqrt(dx * dx + dy * dy), batched.skin_watch.bound * (1 + 1e-9)) << "grain " << k;
   }
+}
+
+// Whether two columns hold the same bits (== would take -0.0 for +0.0).
+template <class T>
+bool same_bits(const Column<T>& a, const Column<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+TEST(Skin, ChangesTheListButNoBitOfTheState) {
+  // A listed pair that is apart adds nothing and keeps no spring (sim/forces.cpp), so the skin
+  // decides which extra pairs the list holds and how often it is rebuilt, never a force: the
+  // frictional gas with a skin of 0.02 Rav and of 0.5 Rav stays bit for bit the same.
+  System thin = gas(), thick = gas();
+  thin.model.skin = 0.02 * test::kRav;
+  thick.model.skin = 0.5 * test::kRav;
+  for (System* s : {&thin, &thick}) {
+    s->mu = 0.3;
+    build_neighbors(*s);
+  }
+  const double yb = thin.walls.y_bottom, yt = thin.walls.y_top;
+  const std::vector<WallTarget> batch(250, WallTarget{yb, yt});
+  double listed_thin = 0, listed_thick = 0;
+  for (int b = 0; b < 40; ++b) {
+    advance_steps(thin, batch);
+    advance_steps(thick, batch);
+    listed_thin += static_cast<double>(thin.pairs.size());
+    listed_thick += static_cast<double>(thick.pairs.size());
+    const Grains &g = thin.grains, &h = thick.grains;
+    ASSERT_TRUE(same_bits(g.x, h.x) && same_bits(g.y, h.y)) << "after batch " << b;
+    ASSERT_TRUE(same_bits(g.vx, h.vx) && same_bits(g.vy, h.vy) && same_bits(g.omega, h.omega)) << "after batch " << b;
+    ASSERT_TRUE(same_bits(g.fx, h.fx) && same_bits(g.fy, h.fy) && same_bits(g.torque, h.torque)) << "after batch " << b;
+  }
+  // The two lists differ: the thin skin lists fewer pairs and is rebuilt more often.
+  EXPECT_LT(listed_thin, 0.8 * listed_thick);
+  EXPECT_GT(thin.rebuilds, 2 * thick.rebuilds);
+  // Frictional contacts happened (the springs carry history across rebuilds).
+  double springs = 0;
+  for (double sp : thin.pairs.spring) springs += std::fabs(sp);
+  EXPECT_GT(springs, 0.0);
 }
 
 TEST(SkinWatch, APassWithoutTheReferencesReportsAGrainFasterThanTheWatch) {
