@@ -15,6 +15,7 @@
 #include "checkpoints/checkpoint.hpp"
 #include "checkpoints/journal.hpp"
 #include "checkpoints/run_directory.hpp"
+#include "checkpoints/vtk.hpp"
 #include "gs/version.hpp"
 #include "sim/config.hpp"
 #include "sim/generate.hpp"
@@ -180,16 +181,21 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0));
   compare->add_option("--threads", threads, "Threads for the force loops")->check(CLI::Range(1, 1024));
 
-  std::string export_checkpoint, export_dir;
+  std::string export_checkpoint, export_vtk, export_dir;
   gs::LammpsOptions export_opt;
   double export_wall_speed = NAN, export_friction = NAN;
   CLI::App* exporter = app.add_subcommand(
       "export", "Write a checkpoint's state for another code: --lammps gives a LAMMPS data file (atom_style "
-                "sphere, 2D) and an input script with this project's model (docs/LAMMPS.md).");
-  exporter->add_option("--lammps", export_checkpoint, "The checkpoint (*.h5) to export")
-      ->required()->check(CLI::ExistingFile);
-  exporter->add_option("--out", export_dir, "Directory to write granular.data and in.granular into (created)")
-      ->required();
+                "sphere, 2D) and an input script with this project's model (docs/LAMMPS.md); --vtk the "
+                "checkpoint's VTK sidecar for ParaView (cycle-NNNN.pvd and cycle-NNNN-*.vtu, as runs write "
+                "unless output.checkpoint_vtk = false; docs/CHECKPOINT.md).");
+  CLI::Option* lammps_opt = exporter->add_option("--lammps", export_checkpoint, "The checkpoint (*.h5) to export")
+      ->check(CLI::ExistingFile);
+  exporter->add_option("--vtk", export_vtk, "The checkpoint (*.h5) whose VTK sidecar to write (beside it, or into --out)")
+      ->check(CLI::ExistingFile)->excludes(lammps_opt);
+  exporter->add_option("--out", export_dir,
+                       "Directory to write into (created): granular.data and in.granular (--lammps, required), "
+                       "the VTK files (--vtk; default: beside the checkpoint)");
   exporter->add_option("--steps", export_opt.steps, "Steps of the script's run (default 1000; -var steps N)")
       ->check(CLI::Range(static_cast<std::int64_t>(0), static_cast<std::int64_t>(1) << 40));
   exporter->add_option("--wall-speed", export_wall_speed,
@@ -231,6 +237,13 @@ int main(int argc, char** argv) {
       return compare_integrators(compare_input, compare_time, compare_out, compare_opt);
     }
     if (*exporter) {
+      if (!export_vtk.empty()) {
+        const std::filesystem::path pvd = gs::ckpt::write_checkpoint_vtk(export_vtk, export_dir);
+        std::cout << "written: " << pvd.string() << "\n";  // only once every file is in place
+        return 0;
+      }
+      if (export_checkpoint.empty()) return fail_input("export: give --lammps CHECKPOINT --out DIR or --vtk CHECKPOINT");
+      if (export_dir.empty()) return fail_input("export --lammps: --out DIR is required");
       if (std::isfinite(export_wall_speed)) export_opt.wall_speed = export_wall_speed;
       if (std::isfinite(export_friction)) export_opt.friction = export_friction;
       const std::string written = gs::export_lammps(export_checkpoint, export_dir, export_opt);

@@ -272,7 +272,7 @@ class Driver {
     pending_->step = step;
     // Shared, so that this thread still holds the state if no writer thread can be started.
     auto state = std::make_shared<ckpt::Checkpoint>(std::move(c));
-    auto work = [file = pending_->file, state, frames = std::move(finished_frames_)] {
+    auto work = [file = pending_->file, state, frames = std::move(finished_frames_), vtk_on = cfg_.output.checkpoint_vtk] {
       if (frames) {
         try {
           frames->wait();
@@ -281,9 +281,11 @@ class Driver {
         }
       }
       try {
-        // The VTK sidecar is rendered before the checkpoint moves to its writer and written
-        // once the checkpoint is durable and verified, as the XDMF sidecar is.
-        const auto vtk = ckpt::checkpoint_vtk(*state, file);
+        // The VTK sidecar (output.checkpoint_vtk) is rendered before the checkpoint moves to
+        // its writer and written once the checkpoint is durable and verified, as the XDMF
+        // sidecar is.
+        std::vector<std::pair<std::filesystem::path, std::string>> vtk;
+        if (vtk_on) vtk = ckpt::checkpoint_vtk(*state, file);
         Outcome o;
         {
           // One thread calls HDF5 at a time: the next cycle's frames may be on their way.

@@ -7,6 +7,7 @@
 
 #include "checkpoints/checkpoint.hpp"
 #include "checkpoints/names.hpp"
+#include "checkpoints/persist.hpp"
 #include "checkpoints/segments.hpp"
 #include "checkpoints/xml_text.hpp"
 
@@ -245,6 +246,21 @@ std::vector<std::pair<std::filesystem::path, std::string>> checkpoint_vtk(const 
   }
   files.emplace_back(std::filesystem::path(h5).replace_extension(".pvd"), vtk::render_pvd(sets));
   return files;
+}
+
+std::filesystem::path write_checkpoint_vtk(const std::filesystem::path& h5, const std::filesystem::path& dir) {
+  const Checkpoint c = read(h5);
+  std::filesystem::path target = h5;
+  if (!dir.empty()) {
+    std::filesystem::create_directories(dir);
+    target = dir / h5.filename();
+  }
+  std::filesystem::path pvd;
+  for (const auto& [path, bytes] : checkpoint_vtk(c, target)) {
+    write_text_durably(path, bytes);
+    pvd = path;  // the .pvd comes last
+  }
+  return pvd;
 }
 
 }  // namespace gs::ckpt

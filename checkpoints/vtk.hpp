@@ -66,4 +66,10 @@ struct Checkpoint;
 std::vector<std::pair<std::filesystem::path, std::string>> checkpoint_vtk(const Checkpoint& c,
                                                                           const std::filesystem::path& h5);
 
+// The VTK sidecar of the checkpoint file h5 written into dir (created; empty: beside h5), for
+// a checkpoint written without it (output.checkpoint_vtk = false) or by an older version:
+// `granular-sim export --vtk`. Returns the .pvd's path. Throws CheckpointError naming h5 if it
+// is not a checkpoint.
+std::filesystem::path write_checkpoint_vtk(const std::filesystem::path& h5, const std::filesystem::path& dir = {});
+
 }  // namespace gs::ckpt

@@ -89,6 +89,11 @@ struct EnumName {
   E value;
 };
 
+// A TOML boolean (true or false).
+struct BoolKind {
+  Accessor<bool> at;
+};
+
 // An enumeration written as one of its names.
 template <class E>
 struct EnumKind {
@@ -97,7 +102,7 @@ struct EnumKind {
 };
 
 using Kind = std::variant<IntegerKind<std::int64_t>, IntegerKind<std::uint64_t>, RealKind,
-                          StringKind, EnumKind<DampingMode>, EnumKind<IntegratorMethod>>;
+                          StringKind, BoolKind, EnumKind<DampingMode>, EnumKind<IntegratorMethod>>;
 
 struct Parameter {
   std::string_view key;
@@ -126,6 +131,9 @@ constexpr Parameter text(std::string_view key, Accessor<std::string> at,
                          std::span<const std::string_view> choices, std::string_view unit,
                          std::string_view meaning, std::string_view note = {}) {
   return {key, unit, meaning, note, StringKind{at, choices}};
+}
+constexpr Parameter boolean(std::string_view key, Accessor<bool> at, std::string_view meaning) {
+  return {key, "-", meaning, {}, BoolKind{at}};
 }
 template <class E>
 constexpr Parameter choice(std::string_view key, Accessor<E> at,
@@ -338,6 +346,11 @@ constexpr Parameter kParameters[] = {
             "interval ceil(k S / N) of its S = loading.samples_per_branch, the branch's end included; "
             "0 = no frames",
             "<= loading.samples_per_branch"),
+    boolean(GS_KEY(output, checkpoint_vtk),
+            "write each checkpoint's VTK sidecar (checkpoints/cycle-NNNN.pvd and cycle-NNNN-*.vtu, "
+            "for ParaView without its XDMF readers; about 0.8 MB per cycle at 1000 grains beside a "
+            "0.55 MB checkpoint); false: the checkpoint and its XDMF only (`granular-sim export "
+            "--vtk` writes the sidecar of any checkpoint later)"),
 };
 
 #undef GS_KEY
@@ -430,6 +443,7 @@ template <class T>
 std::string_view type_name(const IntegerKind<T>&) { return "integer"; }
 std::string_view type_name(const RealKind&) { return "real"; }
 std::string_view type_name(const StringKind&) { return "string"; }
+std::string_view type_name(const BoolKind&) { return "boolean"; }
 template <class E>
 std::string_view type_name(const EnumKind<E>&) { return "string"; }
 
@@ -444,6 +458,7 @@ std::string range_text(const RealKind& k) {
 std::string range_text(const StringKind& k) {
   return k.choices.empty() ? "any" : choices_text(k.choices);
 }
+std::string range_text(const BoolKind&) { return "true or false"; }
 template <class E>
 std::string range_text(const EnumKind<E>& k) { return choices_text(names_of(k.names)); }
 
@@ -453,6 +468,7 @@ std::string value_text(const IntegerKind<T>& k, const Config& c) {
 }
 std::string value_text(const RealKind& k, const Config& c) { return real_text(k.at.get(c)); }
 std::string value_text(const StringKind& k, const Config& c) { return toml_string(k.at.get(c)); }
+std::string value_text(const BoolKind& k, const Config& c) { return k.at.get(c) ? "true" : "false"; }
 
 template <class E>
 std::string_view name_of(const EnumKind<E>& k, E value) {
@@ -611,6 +627,12 @@ void read(const StringKind& k, const toml::node& node, Config& c, const Where& w
     throw where.error("= " + toml_string(s) + " is not " + choices_text(k.choices) +
                       did_you_mean(closest_word(s, k.choices), "\""));
   k.at.ref(c) = s;
+}
+
+void read(const BoolKind& k, const toml::node& node, Config& c, const Where& where) {
+  const auto* v = node.as_boolean();
+  if (!v) throw where.wrong_type("a boolean (true or false, unquoted)", node);
+  k.at.ref(c) = v->get();
 }
 
 template <class E>
@@ -842,6 +864,7 @@ void write_json(json::LineWriter& w, const IntegerKind<std::int64_t>& k, const C
 void write_json(json::LineWriter& w, const IntegerKind<std::uint64_t>& k, const Config& c) { w.Uint64(k.at.get(c)); }
 void write_json(json::LineWriter& w, const RealKind& k, const Config& c) { w.Double(k.at.get(c)); }
 void write_json(json::LineWriter& w, const StringKind& k, const Config& c) { json::string(w, k.at.get(c)); }
+void write_json(json::LineWriter& w, const BoolKind& k, const Config& c) { w.Bool(k.at.get(c)); }
 template <class E>
 void write_json(json::LineWriter& w, const EnumKind<E>& k, const Config& c) {
   json::string(w, name_of(k, k.at.get(c)));

@@ -111,6 +111,8 @@ struct Config {
     // States written inside each branch for viewing (RUN/frames/, docs/CHECKPOINT.md
     // "Frames"); 0 = none. Output only: checkpoints stay the restart points.
     std::int64_t frames_per_branch = 0;
+    // Each checkpoint's VTK sidecar (cycle-NNNN.pvd and .vtu), beside its XDMF.
+    bool checkpoint_vtk = true;
     bool operator==(const Output&) const = default;
   } output;
 

@@ -53,6 +53,7 @@ const std::map<std::string_view, std::string_view> kReference = {
     {"loading.stationarity_tolerance", "0.001"},
     {"loading.stationarity_window", "6"},
     {"neighbors.skin", "0.2"},
+    {"output.checkpoint_vtk", "true"},
     {"output.frames_per_branch", "0"},
     {"packing.density", "2650.0"},
     {"packing.file", "\"\""},

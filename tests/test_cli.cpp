@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 namespace fs = std::filesystem;
@@ -173,5 +174,66 @@ TEST(Cli, AFinishedRunEndsByNamingTheAnalyzerCommand) {
   const std::string command = done.output.substr(at + 6, done.output.find(' ', at + 6) - at - 6);
   EXPECT_TRUE(fs::exists(command) || command == "granular-analyze") << command;
   EXPECT_NE(done.output.find("granular-analyze " + (d / "run").string()), std::string::npos) << done.output;
+  fs::remove_all(d);
+}
+
+namespace {
+std::string file_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+}  // namespace
+
+TEST(Cli, WithoutTheCheckpointsVtkSidecarExportWritesTheSameFilesLater) {
+  // output.checkpoint_vtk = false leaves each checkpoint with its XDMF only; `export --vtk`
+  // writes the sidecar from the checkpoint file, byte for byte what a run writes by default.
+  const fs::path d = scratch("vtk");
+  const std::string base =
+      "[packing]\ngrains = 60\nwidth = 15.0\nheight = 30.0\n[compaction]\nwall_speed = 10.0\nrelax_max_time = 0.003\n"
+      "[loading]\ninertial_number = 1e-2\nsamples_per_branch = 10\nmax_cycles = 1\nmin_cycles = 1\n";
+  const fs::path with = write(d, "with.toml", base);
+  const fs::path without = write(d, "without.toml", base + "[output]\ncheckpoint_vtk = false\n");
+  ASSERT_EQ(sim("run " + with.string() + " --out " + (d / "with").string() + " --quiet").code, 0);
+  const Result r = sim("run " + without.string() + " --out " + (d / "without").string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const fs::path ck = d / "without" / "checkpoints";
+  EXPECT_TRUE(fs::exists(ck / "cycle-0001.h5"));
+  EXPECT_TRUE(fs::exists(ck / "cycle-0001.xmf"));
+  for (const auto& e : fs::directory_iterator(ck))
+    EXPECT_TRUE(e.path().extension() != ".pvd" && e.path().extension() != ".vtu") << e.path();
+  // Beside the checkpoint (no --out), and into a directory of its own.
+  const Result beside = sim("export --vtk " + (ck / "cycle-0001.h5").string());
+  ASSERT_EQ(beside.code, 0) << beside.output;
+  EXPECT_NE(beside.output.find("cycle-0001.pvd"), std::string::npos) << beside.output;
+  const Result into = sim("export --vtk " + (ck / "cycle-0000.h5").string() + " --out " + (d / "view").string());
+  ASSERT_EQ(into.code, 0) << into.output;
+  std::size_t compared = 0;
+  for (const auto& e : fs::directory_iterator(d / "with" / "checkpoints")) {
+    const std::string name = e.path().filename().string();
+    if (e.path().extension() != ".pvd" && e.path().extension() != ".vtu") continue;
+    const fs::path mine = name.rfind("cycle-0001", 0) == 0 ? ck / name : d / "view" / name;
+    ASSERT_TRUE(fs::exists(mine)) << mine;
+    // The two runs are the same run (the key changes no bit of the state), so the same bytes.
+    EXPECT_EQ(file_bytes(mine), file_bytes(e.path())) << name;
+    ++compared;
+  }
+  EXPECT_GE(compared, 6u);  // .pvd and at least grains and contacts of both cycles
+  fs::remove_all(d);
+}
+
+TEST(Cli, ABooleanKeyTakesOnlyTrueOrFalse) {
+  const fs::path d = scratch("bool");
+  for (const std::string bad : {"\"false\"", "0", "1.0"}) {
+    const fs::path cfg = write(d, "bad.toml", "[output]\ncheckpoint_vtk = " + bad + "\n");
+    const Result r = sim("run " + cfg.string() + " --out " + (d / "run").string());
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.output;
+    EXPECT_NE(r.output.find("output.checkpoint_vtk"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(d / "run")) << bad;
+  }
+  const Result no_input = sim("export --vtk " + write(d, "bad.h5", "not a checkpoint\n").string() + " --out " +
+                              (d / "out").string());
+  EXPECT_EQ(no_input.code, 2) << no_input.output;
+  EXPECT_NE(no_input.output.find("bad.h5"), std::string::npos) << no_input.output;
+  EXPECT_FALSE(fs::exists(d / "out"));
   fs::remove_all(d);
 }

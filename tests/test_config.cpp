@@ -107,7 +107,7 @@ TEST(Config, EveryKeyHasAUnitRangeAndMeaning) {
 
 TEST(Config, TableCoversEveryFieldOfConfig) {
   // Config has 50 fields (10 sections); a field without a row would never be read or written.
-  EXPECT_EQ(parameter_table().size(), 50u);
+  EXPECT_EQ(parameter_table().size(), 51u);
   std::set<std::string> keys;
   for (const ParameterInfo& p : parameter_table()) keys.insert(p.key);
   EXPECT_EQ(keys.size(), parameter_table().size()) << "duplicate keys";

@@ -69,7 +69,7 @@ def _toml_value(key, value):
         return json.dumps(value, ensure_ascii=False).replace("\x7f", "\\u007f")  # a TOML basic string
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(_toml_value(key, v) for v in value) + "]"
-    raise TypeError(f"Config: key '{key}' = {value!r}: expected a number or a string")
+    raise TypeError(f"Config: key '{key}' = {value!r}: expected a number, a string or a boolean")
 
 
 def _python_value(text):

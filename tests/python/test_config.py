@@ -12,7 +12,7 @@ from conftest import SIM, cli
 
 def toml_file(file, values):
     """KEY = VALUE lines (TOML dotted keys) of a mapping of dotted keys."""
-    file.write_text("".join(f"{k} = {json.dumps(v) if isinstance(v, str) else repr(v)}\n" for k, v in values.items()))
+    file.write_text("".join(f"{k} = {json.dumps(v) if isinstance(v, (str, bool)) else repr(v)}\n" for k, v in values.items()))
     return file
 
 
@@ -21,7 +21,7 @@ def test_defaults_are_the_tables_and_resolve_as_granular_sim_check_does(tmp_path
     for p in gs.parameters():
         value = cfg[p.key]
         assert value == tomllib.loads("v = " + p.default)["v"], p.key
-        assert isinstance(value, {"integer": int, "real": float, "string": str}[p.type]), p.key
+        assert type(value) is {"integer": int, "real": float, "string": str, "boolean": bool}[p.type], p.key
     empty = tmp_path / "empty.toml"
     empty.write_text("")
     assert cfg.to_toml() == cli(SIM, "check", empty)[1]
@@ -32,7 +32,7 @@ def test_defaults_are_the_tables_and_resolve_as_granular_sim_check_does(tmp_path
 def test_keys_set_from_python_resolve_as_the_same_keys_in_a_file(tmp_path):
     values = {"packing.grains": 300, "packing.polydispersity": 0.3, "packing.seed": 12, "contact.friction": 0.5,
               "damping.mode": "coefficient", "loading.max_cycles": 5, "loading.inertial_number": 2e-3,
-              "time.step": 1e-7, "contact.normal_stiffness": 1e11}
+              "time.step": 1e-7, "contact.normal_stiffness": 1e11, "output.checkpoint_vtk": False}
     cfg = gs.Config(values)
     file = toml_file(tmp_path / "c.toml", values)
     assert cfg.to_toml() == cli(SIM, "check", file)[1]
@@ -52,6 +52,8 @@ BAD = [
     ("damping.mode", "restitutio", '"restitutio"'),  # not one of the names, with the nearest
     ("loading.rate_control", 3, "3"),                # an integer for a string
     ("contact.law", True, "true"),                   # a boolean for a string
+    ("output.checkpoint_vtk", 0, "0"),               # an integer for a boolean
+    ("output.checkpoint_vtk", "false", '"false"'),   # a string for a boolean
 ]
 
 
