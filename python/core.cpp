@@ -457,6 +457,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("read_journal", &read_journal, py::arg("file"));
   m.def("list_checkpoints", &list_checkpoints, py::arg("run_dir"));
   m.def("checkpoint_path", &gs::ckpt::checkpoint_path, py::arg("run_dir"), py::arg("cycle"));
+  m.def("frames_path", &gs::ckpt::frames_path, py::arg("run_dir"), py::arg("cycle"));
   m.attr("run_config_file") = gs::ckpt::kRunConfigFile;
   m.attr("journal_file") = gs::ckpt::kJournalFile;
 

@@ -18,7 +18,7 @@ import json
 import math
 import numbers
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import NamedTuple, Optional
 
@@ -29,7 +29,7 @@ from ._core import names
 from .units import CHECKPOINT_UNITS, unit_of
 
 __all__ = ["Config", "run", "resume", "open_run", "analyze", "Run", "Checkpoint", "Table", "Quantities",
-           "Peak", "Analysis", "Scalar", "Progress", "Error", "ConfigError", "PackingError", "UsageError",
+           "Peak", "Frames", "Frame", "Analysis", "Scalar", "Progress", "Error", "ConfigError", "PackingError", "UsageError",
            "RunBusy", "BadInput", "CheckpointError", "RunFailed", "producer", "parameters"]
 
 producer = _core.producer  # "granular-solids 0.1.0": the program that writes the checkpoints
@@ -387,12 +387,92 @@ class Run:
         raise BadInput(f"cycle {cycle}: no checkpoint {_core.checkpoint_path(self.path, int(cycle))} "
                        f"(the run has cycles {listed[0][0]}..{listed[-1][0]})")
 
+    def frames(self, cycle):
+        """The states written inside ``cycle`` (output.frames_per_branch > 0): a Frames."""
+        if isinstance(cycle, bool) or not isinstance(cycle, numbers.Integral) or cycle < 1:
+            raise BadInput(f"cycle {cycle!r}: expected a cycle number >= 1 (the compaction has no frames)")
+        file = Path(_core.frames_path(self.path, int(cycle)))
+        if not file.exists():
+            raise BadInput(f"cycle {cycle}: no frames {file} (frames are written with output.frames_per_branch > 0; "
+                           f"this run has {_core.run_config_file} output.frames_per_branch = "
+                           f"{self.config['output.frames_per_branch']})")
+        return Frames(file)
+
     def resume(self, **options):
         """``resume(self.path, ...)``."""
         return resume(self.path, **options)
 
     def __repr__(self):
         return f"Run('{self.path}', cycles {self.cycles})"
+
+
+# ---- Frames inside a cycle ---------------------------------------------------------------------
+
+class Frame:
+    """One state inside a cycle (docs/CHECKPOINT.md, "Frames inside a cycle"): ``attributes``
+    (frame, step, time [s], eps_yy, sigma_xx, sigma_yy, sigma_xy [Pa], phase), ``grains`` (id,
+    radius, omega, x, y, vx, vy, fx, fy: the file's G x 3 vectors as columns) and ``contacts``
+    (i, j, normal_force, tangential_force, overlap), Tables with their units."""
+
+    def __init__(self, group):
+        attrs = {n: _h5_value(v) for n, v in group.attrs.items() if not n.endswith(_core.units_suffix)}
+        self.attributes = Quantities(attrs, {n: _h5_value(group.attrs.get(n + _core.units_suffix, "")) or None
+                                             for n in attrs})
+        for name in ("frame", "step", "time", "eps_yy", "phase"):
+            setattr(self, name, attrs.get(name))
+        grains, contacts = group["grains"], group["contacts"]
+        columns, units = {}, {}
+        for name in ("id", "radius", "omega"):
+            columns[name], units[name] = grains[name][()], _h5_value(grains[name].attrs.get("units", ""))
+        for name, parts in (("position", ("x", "y")), ("velocity", ("vx", "vy")), ("force", ("fx", "fy"))):
+            data, unit = grains[name][()], _h5_value(grains[name].attrs.get("units", ""))
+            for k, part in enumerate(parts):
+                columns[part], units[part] = data[:, k].copy(), unit
+        self.grains = Table(group.name + "/grains", columns, units)
+        self.contacts = Table(group.name + "/contacts",
+                              {n: contacts[n][()] for n in contacts},
+                              {n: _h5_value(contacts[n].attrs.get("units", "")) for n in contacts})
+
+    def __repr__(self):
+        return (f"Frame({self.frame}, {self.phase}, eps_yy={self.eps_yy:.6g}, {self.grains.rows} grains, "
+                f"{self.contacts.rows} contacts)")
+
+
+def _h5_value(v):
+    """An HDF5 attribute as Python: bytes as str, numpy scalars as int or float."""
+    if isinstance(v, bytes):
+        return v.decode()
+    return v.item() if hasattr(v, "item") else v
+
+
+class Frames(Sequence):
+    """The frames of one cycle (RUN/frames/cycle-NNNN.h5, read with h5py): ``frames[f]`` is
+    frame f (a Frame, 0 .. 2N-1: N on loading, N on unloading), ``index`` a Table of every
+    frame's step, time, strain and stress, ``cycle`` and ``frames_per_branch`` from the file."""
+
+    def __init__(self, file):
+        import h5py  # Debian's python3-h5py (scripts/setup)
+        self.file = Path(file)
+        with h5py.File(self.file, "r") as f:
+            if _h5_value(f.attrs.get("format", "")) != "granular-solids-frames":
+                raise BadInput(f"{self.file}: not a granular-solids frames file (attribute format)")
+            self.cycle = _h5_value(f.attrs["cycle"])
+            self.frames_per_branch = _h5_value(f.attrs["frames_per_branch"])
+            index = f["index"]
+            order = ["frame", "step", "time", "eps_yy", "sigma_xx", "sigma_yy", "sigma_xy", "phase"]
+            columns = sorted(index, key=lambda n: (order.index(n), "") if n in order else (len(order), n))
+            self.index = Table("/index", {n: index[n][()] for n in columns},
+                               {n: _h5_value(index[n].attrs.get("units", "")) for n in columns})
+            self._frames = [Frame(f["frames"][name]) for name in sorted(f["frames"], key=int)]
+
+    def __getitem__(self, k):
+        return self._frames[k]
+
+    def __len__(self):
+        return len(self._frames)
+
+    def __repr__(self):
+        return f"Frames('{self.file}', cycle {self.cycle}, {len(self)} frames)"
 
 
 def open_run(path):

@@ -126,3 +126,31 @@ def test_asking_for_what_is_not_there_raises_with_the_names(run, tmp_path):
         run.checkpoint(7)
     with pytest.raises(gs.UsageError, match=r"run.toml: cannot read \(is this a run directory\?\)"):
         gs.open_run(tmp_path / "nothing")
+
+
+def test_the_frames_of_a_cycle_as_tables_with_their_units(tmp_path):
+    """A run with output.frames_per_branch = 3: its cycle's six frames, each the file's datasets
+    (read here with h5py as a user would) as Tables, loading then unloading."""
+    cfg = gs.Config.load(GOLDEN)
+    cfg["output.frames_per_branch"] = 3
+    run = gs.run(cfg, tmp_path / "run", max_cycles=1)
+    frames = run.frames(1)
+    assert len(frames) == 6 and frames.cycle == 1 and frames.frames_per_branch == 3
+    assert [f.phase for f in frames] == ["loading"] * 3 + ["unloading"] * 3
+    eps = list(frames.index["eps_yy"])
+    assert eps == [f.eps_yy for f in frames] and frames.index.units["eps_yy"] == "1"
+    assert eps[0] < eps[1] < eps[2] and eps[3] > eps[4] > eps[5]
+    assert eps[2] == run.checkpoint(1).peak.attributes["eps_yy"]  # the branch's end is a frame
+    with h5py.File(frames.file, "r") as f:
+        g = f["frames/0004"]
+        f4 = frames[4]
+        assert f4.frame == 4 and f4.attributes["step"] == g.attrs["step"]
+        assert (f4.grains["x"] == g["grains/position"][:, 0]).all() and (f4.grains["fy"] == g["grains/force"][:, 1]).all()
+        assert (f4.contacts["normal_force"] == g["contacts/normal_force"][()]).all()
+    assert f4.grains.units["x"] == "m" and f4.grains.units["vx"] == "m/s" and f4.grains.units["fx"] == "N/m"
+    assert f4.contacts.units["overlap"] == "m" and f4.attributes.units["time"] == "s"
+    assert f4.grains.rows == 200 and f4.contacts.rows > 0 and len(f4.grains.frame()) == 200
+    with pytest.raises(gs.BadInput, match=r"cycle 2: no frames .*cycle-0002.h5"):
+        run.frames(2)
+    with pytest.raises(gs.BadInput, match=r"cycle 0: expected a cycle number >= 1"):
+        run.frames(0)
