@@ -332,7 +332,14 @@ def drive(sim, png_out):
         fdir = os.path.join(run, "frames")
         files += [os.path.join(fdir, n) for n in sorted(os.listdir(fdir)) if n.endswith(".xmf")]
         png = png_out or os.path.join(tmp, "force_chains.png")
-        done = subprocess.run(prefix + [pvbatch, os.path.abspath(__file__), "--check", png] + files)
+        # An abort (SIGABRT: 134 from xvfb-run's shell, -6 without it) where pvbatch opens its
+        # render window means an X server that is not up yet on a loaded machine: tried again,
+        # twice. A reader that crashes on a file crashes every time and still fails the test.
+        for attempt in range(3):
+            done = subprocess.run(prefix + [pvbatch, os.path.abspath(__file__), "--check", png] + files)
+            if done.returncode not in (134, -6):
+                break
+            print(f"pvbatch aborted (exit {done.returncode}), attempt {attempt + 1} of 3", flush=True)
         return done.returncode
 
 
