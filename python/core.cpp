@@ -31,6 +31,7 @@
 #include "analyzer/report.hpp"
 #include "analyzer/run_data.hpp"
 #include "checkpoints/checkpoint.hpp"
+#include "checkpoints/frames.hpp"
 #include "checkpoints/journal.hpp"
 #include "checkpoints/names.hpp"
 #include "checkpoints/run_directory.hpp"
@@ -458,6 +459,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("list_checkpoints", &list_checkpoints, py::arg("run_dir"));
   m.def("checkpoint_path", &gs::ckpt::checkpoint_path, py::arg("run_dir"), py::arg("cycle"));
   m.def("frames_path", &gs::ckpt::frames_path, py::arg("run_dir"), py::arg("cycle"));
+  m.attr("frames_format") = gs::ckpt::kFramesFormatName;
   m.attr("run_config_file") = gs::ckpt::kRunConfigFile;
   m.attr("journal_file") = gs::ckpt::kJournalFile;
 

@@ -423,15 +423,13 @@ class Frame:
         grains, contacts = group["grains"], group["contacts"]
         columns, units = {}, {}
         for name in ("id", "radius", "omega"):
-            columns[name], units[name] = grains[name][()], _h5_value(grains[name].attrs.get("units", ""))
+            columns[name], units[name] = grains[name][()], _h5_units(grains[name])
         for name, parts in (("position", ("x", "y")), ("velocity", ("vx", "vy")), ("force", ("fx", "fy"))):
-            data, unit = grains[name][()], _h5_value(grains[name].attrs.get("units", ""))
+            data, unit = grains[name][()], _h5_units(grains[name])
             for k, part in enumerate(parts):
                 columns[part], units[part] = data[:, k].copy(), unit
         self.grains = Table(group.name + "/grains", columns, units)
-        self.contacts = Table(group.name + "/contacts",
-                              {n: contacts[n][()] for n in contacts},
-                              {n: _h5_value(contacts[n].attrs.get("units", "")) for n in contacts})
+        self.contacts = _h5_table(contacts, list(contacts))
 
     def __repr__(self):
         return (f"Frame({self.frame}, {self.phase}, eps_yy={self.eps_yy:.6g}, {self.grains.rows} grains, "
@@ -445,6 +443,15 @@ def _h5_value(v):
     return v.item() if hasattr(v, "item") else v
 
 
+def _h5_units(dataset):
+    return _h5_value(dataset.attrs.get("units", ""))
+
+
+def _h5_table(group, columns):
+    """The datasets `columns` of an h5py group as a Table with their units."""
+    return Table(group.name, {n: group[n][()] for n in columns}, {n: _h5_units(group[n]) for n in columns})
+
+
 class Frames(Sequence):
     """The frames of one cycle (RUN/frames/cycle-NNNN.h5, read with h5py): ``frames[f]`` is
     frame f (a Frame, 0 .. 2N-1: N on loading, N on unloading), ``index`` a Table of every
@@ -454,15 +461,14 @@ class Frames(Sequence):
         import h5py  # Debian's python3-h5py (scripts/setup)
         self.file = Path(file)
         with h5py.File(self.file, "r") as f:
-            if _h5_value(f.attrs.get("format", "")) != "granular-solids-frames":
+            if _h5_value(f.attrs.get("format", "")) != _core.frames_format:
                 raise BadInput(f"{self.file}: not a granular-solids frames file (attribute format)")
             self.cycle = _h5_value(f.attrs["cycle"])
             self.frames_per_branch = _h5_value(f.attrs["frames_per_branch"])
             index = f["index"]
             order = ["frame", "step", "time", "eps_yy", "sigma_xx", "sigma_yy", "sigma_xy", "phase"]
             columns = sorted(index, key=lambda n: (order.index(n), "") if n in order else (len(order), n))
-            self.index = Table("/index", {n: index[n][()] for n in columns},
-                               {n: _h5_value(index[n].attrs.get("units", "")) for n in columns})
+            self.index = _h5_table(index, columns)
             self._frames = [Frame(f["frames"][name]) for name in sorted(f["frames"], key=int)]
 
     def __getitem__(self, k):
