@@ -372,12 +372,14 @@ TEST(SweepCli, AnMpiWorkerKilledMidRunStopsTheSweepAndARerunFinishesItBitIdentic
 #endif
 
 TEST(SweepCli, CommittedTablesAreTheirDesignsAndNothingIsLeftToDo) {
-  // docs/data holds the tables of examples/paper-sweep.toml and examples/sensitivity/*.toml,
-  // made by earlier binaries of other parameter tables: every point is in its table.
+  // docs/data holds the tables of examples/paper-sweep.toml, examples/hertz-sweep.toml and
+  // examples/sensitivity/*.toml, made by earlier binaries of other parameter tables: every point
+  // is in its table.
   const fs::path src = GS_SOURCE_DIR;
   const fs::path d = scratch("committed");
-  std::vector<std::pair<fs::path, fs::path>> designs = {{src / "examples" / "paper-sweep.toml", src / "docs" / "data" / "paper-sweep.csv"}};
-  for (const char* s : {"literal", "rate", "restitution", "size", "strain"})
+  std::vector<std::pair<fs::path, fs::path>> designs = {{src / "examples" / "paper-sweep.toml", src / "docs" / "data" / "paper-sweep.csv"},
+                                                        {src / "examples" / "hertz-sweep.toml", src / "docs" / "data" / "hertz-sweep.csv"}};
+  for (const char* s : {"hertz", "literal", "rate", "restitution", "size", "strain"})
     designs.push_back({src / "examples" / "sensitivity" / (std::string(s) + ".toml"),
                        src / "docs" / "data" / "sensitivity" / (std::string(s) + ".csv")});
   bool all_recorded = true;
