@@ -146,7 +146,7 @@ constexpr Parameter choice(std::string_view key, Accessor<E> at,
 // The table.
 
 // Contact laws the engine implements (sim/contact_law.hpp, sim/hertz_mindlin.hpp).
-constexpr std::string_view kContactLaws[] = {"linear", "hertz_mindlin"};
+constexpr std::string_view kContactLaws[] = {"linear", "linear_scaled", "hertz_mindlin"};
 
 // How the strain rate of the cycles is set (sim/protocol.cpp, steer_interval).
 constexpr std::string_view kRateControls[] = {"inertial", "constant"};
@@ -229,9 +229,11 @@ constexpr Parameter kParameters[] = {
          "<= safety.max_overlap"),
 
     text(GS_KEY(contact, law), kContactLaws, "-",
-         "contact law: \"linear\" spring-dashpot (Table I), or \"hertz_mindlin\" (the sphere "
-         "law per unit thickness, docs/CONTACT_LAWS.md)",
-         "hertz_mindlin needs integrator.method = \"verlet\""),
+         "contact law: \"linear\" spring-dashpot (Table I); \"linear_scaled\", the same with k_n "
+         "and k_s times 2 R* / Rav (R* = r_i r_j / (r_i + r_j), a wall: R* = r), so Table I's for two "
+         "grains of radius Rav; or \"hertz_mindlin\" (the sphere law per unit thickness); "
+         "docs/CONTACT_LAWS.md",
+         "linear_scaled and hertz_mindlin need integrator.method = \"verlet\""),
     real(GS_KEY(contact, normal_stiffness), above(0), kUnbounded, "Pa",
          "normal stiffness k_n, N/m per m of thickness (Table I: 191.30 GPa)"),
     real(GS_KEY(contact, tangential_stiffness), above(0), kUnbounded, "Pa",
@@ -767,8 +769,8 @@ void check_time_step(const Config& c, const std::string& file) {
                     " s exceeds the stability limit 0.1 t_c = " + approx_text(limit) +
                     " s (t_c = " + approx_text(tc) +
                     " s = contact duration of the two smallest grains, from packing.mean_radius, "
-                    "packing.polydispersity, packing.density and contact.normal_stiffness, or "
-                    "for hertz_mindlin contact.young_modulus, contact.match_overlap, "
+                    "packing.polydispersity, packing.density and contact.normal_stiffness (for "
+                    "linear_scaled times 2 r_min / Rav), or for hertz_mindlin contact.young_modulus, contact.match_overlap, "
                     "contact.poisson_ratio and safety.max_overlap); "
                     "lower time.step or set it to 0 to use time.step_fraction");
 }
@@ -836,8 +838,9 @@ constexpr CrossCheck kCrossChecks[] = {
      "**Integrator available**: `integrator.method = \"arkode\"` or `\"cvode\"` needs a build with "
      "SUNDIALS (CMake option `GS_WITH_SUNDIALS`, on when SUNDIALS is found)."},
     {check_contact_law,
-     "**Contact law and integrator**: `contact.law = \"hertz_mindlin\"` needs `integrator.method = "
-     "\"verlet\"`; the SUNDIALS integrators have the rate form of the linear law only."},
+     "**Contact law and integrator**: `contact.law = \"linear_scaled\"` or `\"hertz_mindlin\"` needs "
+     "`integrator.method = \"verlet\"`; the SUNDIALS integrators have the rate form of the linear law "
+     "only."},
     {check_cycles, "**Cycles**: `loading.min_cycles <= loading.max_cycles`."},
     {check_initial_overlap,
      "**Initial overlap**: `packing.max_initial_overlap <= safety.max_overlap`, since a packing "

@@ -16,8 +16,9 @@
 // integrators, which evaluate the law at the state's springs and return their rates instead
 // (compute_forces_and_spring_rates: the validation path, written for clarity, not speed).
 // The contact law is a template parameter (contact_law.hpp or hertz_mindlin.hpp), dispatched
-// once per call: the linear law has the vectorised pair kernel, Hertz-Mindlin a scalar one with
-// the same outputs. The ODE integrators take the linear law only.
+// once per call: the linear law has the vectorised pair kernel; the linear law with stiffnesses
+// scaled by the contact's R* (linear_scaled) and Hertz-Mindlin have scalar ones with the same
+// outputs. The ODE integrators take the linear law only.
 #include "sim/forces.hpp"
 
 #include <algorithm>
@@ -67,7 +68,7 @@ inline WallResult wall_force(const System& s, std::size_t k, double gap, double 
   const double ny = side, tx = -ny;  // n = (0, ny), t = (-ny, 0)
   const double rvx = g.vx[k] - r * g.omega[k] * tx;
   const double rvy = g.vy[k] - vw;
-  const double crit = 2.0 * md.zeta * std::sqrt(md.kn * g.mass[k]);  // m_eff = m (wall: infinite)
+  const double crit = 2.0 * md.zeta * std::sqrt(law.kn * g.mass[k]);  // m_eff = m (wall: infinite)
   const PairDashpots d{md.gamma_n0 + crit, md.gamma_t0 + md.tfrac * crit};
   const ContactKinematics kin{overlap, rvy * ny, rvx * tx};
   if constexpr (kSprings == Springs::Increment) {
@@ -77,6 +78,25 @@ inline WallResult wall_force(const System& s, std::size_t k, double gap, double 
     const ContactForce f = contact_force(kin, law, d, spring);
     return {f.fn, f.ft, overlap, f.ft * tx, f.fn * ny, -r * f.ft, kin.vt, kin.vn, d.gamma_n, d.gamma_t, spring_mode(f, law, spring)};
   }
+}
+
+// The linear law with its stiffnesses times 2 R* / Rav (linear_scaled; Verlet only): a wall's
+// R* is the grain's radius, so the linear wall contact with k_n, k_s times 2 r / Rav (its
+// dashpot follows from that k, wall_force above).
+struct ScaledLinearLaw {
+  LinearLaw reference;  // Table I's k_n, k_s: those of two grains of radius Rav
+  double mean_radius;   // Rav [m]
+  LinearLaw at(double r_eff) const {
+    const double f = size_scale(r_eff, mean_radius);
+    return {reference.kn * f, reference.kt * f, reference.mu};
+  }
+};
+
+template <Springs kSprings>
+inline WallResult wall_force(const System& s, std::size_t k, double gap, double vw, double side,
+                             double& spring, double previous_overlap, const ScaledLinearLaw& law) {
+  static_assert(kSprings == Springs::Increment, "linear_scaled has no rate form");
+  return wall_force<kSprings>(s, k, gap, vw, side, spring, previous_overlap, law.at(s.grains.radius[k]));
 }
 
 // The same wall contact under Hertz-Mindlin (Verlet only): R* = r, m* = m (a flat wall of
@@ -165,37 +185,66 @@ template <bool kStoreForces>
 using PairChunk = Kernel<&pair_chunk_body<true>>;
 using PairChunkNoOutputs = Kernel<&pair_chunk_body<false>>;
 
-// The same outputs under Hertz-Mindlin (scalar): the law needs the pair's previous overlap,
-// its R* and m* (hertz_mindlin.hpp). Apart pairs: no force, history erased.
-void pair_chunk_hertz(System& s, const HertzMindlinLaw& law, std::size_t p0, std::size_t p1, double* __restrict bf,
-                      double* __restrict bft) {
-  const Grains& g = s.grains;
+// The scalar pair loop of the laws without a vectorised kernel, with the kernel's outputs:
+// `contact(p, a, b, n)` is the law's time step on pair p (grains a = i, b = j, unit normal n
+// from j to i), which updates the pair's history and returns its force and overlap. An apart
+// pair's zero force may reach the buffers as -0.0, which changes no sum (x + -0.0 = x, and
+// the sums never hold -0.0, starting from +0.0).
+struct PairStep {
+  ContactForce force;
+  double overlap;
+};
+
+template <class Contact>
+void pair_chunk_scalar(System& s, std::size_t p0, std::size_t p1, double* __restrict bf, double* __restrict bft,
+                       Contact contact) {
   PairList& pl = s.pairs;
   for (std::size_t p = p0; p < p1; ++p) {
     const std::size_t q = p - p0;
-    const std::int32_t a = pl.i[p], b = pl.j[p];
     const PairNormal n = pair_normal(s, p);
-    const double d = n.d;  // n from j to i
+    const PairStep r = contact(p, pl.i[p], pl.j[p], n);
+    pl.fn[p] = r.force.fn;
+    pl.ft[p] = r.force.ft;
+    pl.overlap[p] = r.overlap;
+    bf[2 * q] = pair_fx(r.force.fn, r.force.ft, n);
+    bf[2 * q + 1] = pair_fy(r.force.fn, r.force.ft, n);
+    bft[q] = r.force.ft;
+  }
+}
+
+// Hertz-Mindlin: the law needs the pair's previous overlap, its R* and m* (hertz_mindlin.hpp).
+// Apart pairs: no force, history erased.
+void pair_chunk(System& s, const HertzMindlinLaw& law, std::size_t p0, std::size_t p1, double* __restrict bf,
+                double* __restrict bft) {
+  const Grains& g = s.grains;
+  PairList& pl = s.pairs;
+  pair_chunk_scalar(s, p0, p1, bf, bft, [&](std::size_t p, std::int32_t a, std::int32_t b, const PairNormal& n) {
     const double rsum = g.radius[a] + g.radius[b];
-    if (!(d < rsum)) {
+    if (!(n.d < rsum)) {
       pl.spring[p] = 0.0;
-      pl.fn[p] = pl.ft[p] = 0.0;
-      pl.overlap[p] = rsum - d;
-      bf[2 * q] = bf[2 * q + 1] = bft[q] = 0.0;
-      continue;
+      return PairStep{{0.0, 0.0, false}, rsum - n.d};
     }
     const double spin = g.radius[a] * g.omega[a] + g.radius[b] * g.omega[b];
     const ContactKinematics k = pair_kinematics(n, rsum, g.vx[a] - g.vx[b], g.vy[a] - g.vy[b], spin);
     const double ma = g.mass[a], mb = g.mass[b];
     const ContactBodies bodies{g.radius[a] * g.radius[b] / rsum, ma * mb / (ma + mb), pl.overlap[p]};
-    const ContactForce f = hertz_mindlin_step(k, law, bodies, s.model.dt, pl.spring[p]);
-    pl.fn[p] = f.fn;
-    pl.ft[p] = f.ft;
-    pl.overlap[p] = k.overlap;
-    bf[2 * q] = pair_fx(f.fn, f.ft, n);
-    bf[2 * q + 1] = pair_fy(f.fn, f.ft, n);
-    bft[q] = f.ft;
-  }
+    return PairStep{hertz_mindlin_step(k, law, bodies, s.model.dt, pl.spring[p]), k.overlap};
+  });
+}
+
+// linear_scaled: linear_spring_dashpot with k_n, k_s times 2 R* / Rav and the dashpots of the
+// pair list (whose crit uses the pair's k, sim/neighbors.cpp).
+void pair_chunk(System& s, const ScaledLinearLaw& law, std::size_t p0, std::size_t p1, double* __restrict bf,
+                double* __restrict bft) {
+  const Grains& g = s.grains;
+  PairList& pl = s.pairs;
+  pair_chunk_scalar(s, p0, p1, bf, bft, [&](std::size_t p, std::int32_t a, std::int32_t b, const PairNormal& n) {
+    const double ra = g.radius[a], rb = g.radius[b];
+    const ContactKinematics k =
+        pair_kinematics(n, pl.rsum[p], g.vx[a] - g.vx[b], g.vy[a] - g.vy[b], s.r_omega[a] + s.r_omega[b]);
+    const PairDashpots d{pair_gamma_n(s.model, pl, p), pair_gamma_t(s.model, pl, p)};
+    return PairStep{linear_spring_dashpot(k, law.at(ra * rb / (ra + rb)), d, s.model.dt, pl.spring[p]), k.overlap};
+  });
 }
 
 // Each grain k of [k0, k1) sums the tile's buffered pair forces of its entries (StepPlan::own
@@ -265,7 +314,7 @@ void tile_pairs(System& s, const Law& law, const PairLaw& pair_law, std::size_t 
         I, J, g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), s.r_omega.data(), pl.rsum.data(), pl.crit.data(),
         pl.spring.data(), pl.fn.data(), pl.ft.data(), pl.overlap.data(), pair_law, pb, pe, bf, bft);
   } else {
-    pair_chunk_hertz(s, law, pb, pe, bf, bft);
+    pair_chunk(s, law, pb, pe, bf, bft);
   }
   // Pairs shared with a later tile: their forces wait for phase B.
   double* __restrict cross_force = s.cross_force.data();
@@ -510,6 +559,8 @@ bool verlet_forces(System& s, Finish finish) {
     throw std::logic_error("verlet_forces: KickDrift needs a built neighbour list and r_omega (advance_steps)");
   if (m.law == ContactLawKind::HertzMindlin)
     return verlet_forces_with(s, HertzMindlinLaw{m.young_eff, m.shear_eff, s.mu, m.hertz_eta, m.gamma_n0, m.gamma_t0, m.tfrac}, finish);
+  if (m.law == ContactLawKind::LinearScaled)
+    return verlet_forces_with(s, ScaledLinearLaw{{m.kn, m.kt, s.mu}, m.mean_radius}, finish);
   return verlet_forces_with(s, LinearLaw{m.kn, m.kt, s.mu}, finish);
 }
 
@@ -521,7 +572,7 @@ void compute_forces(System& s) {
 }
 
 // The rate form exists for the linear law only (config refuses the ODE integrators with
-// contact.law = "hertz_mindlin": docs/CONTACT_LAWS.md).
+// contact.law = "linear_scaled" or "hertz_mindlin": docs/CONTACT_LAWS.md).
 void compute_forces_and_spring_rates(System& s, SpringRates& r) {
   if (s.model.law != ContactLawKind::Linear)
     throw std::invalid_argument("the ODE integrators support the linear contact law only");

@@ -32,14 +32,27 @@ inline double young_modulus_of(const Config& c) {
   return 2.0 * (1.0 - nu * nu) * effective_young_modulus(c);
 }
 
+// contact.law = "linear_scaled": the factor on k_n and k_s of a contact of effective radius
+// r_eff [m] (R* = r_i r_j / (r_i + r_j) for two grains, r for a grain on a wall), 2 R* / Rav, so
+// that two grains of radius Rav have Table I's stiffnesses.
+inline double size_scale(double r_eff, double mean_radius) { return 2.0 * r_eff / mean_radius; }
+
 // Undamped contact duration of two grains of radius r [s]: t_c = pi sqrt(m_eff / k_n) with
 // m_eff = m / 2 and m = rho pi r^2 (mass per unit thickness). Damping only lengthens the
-// contact, so this is the conservative duration. With contact.law = "hertz_mindlin" the
-// stiffness grows with the overlap, and t_c is that of the stiffness at the largest overlap a
-// run accepts, xi = safety.max_overlap x r (docs/CONTACT_LAWS.md):
-// pi sqrt(m_eff / S_n), S_n = 2 E* sqrt(R* xi), R* = r / 2.
+// contact, so this is the conservative duration.
+// With contact.law = "linear_scaled" the two grains' stiffness is k_n 2 R* / Rav = k_n r / Rav
+// (R* = r / 2). Of all contacts of a grain of radius r with a grain no smaller this is the
+// shortest: for radii r and lambda r, lambda >= 1, m_eff / k = rho pi r Rav lambda (1 + lambda)
+// / (2 k_n (1 + lambda^2)), which is least at lambda = 1 and tends to the same value as lambda
+// -> infinity (the wall, R* = r, m_eff = m, is that limit); so the two smallest grains have the
+// shortest contact, as for the linear law.
+// With contact.law = "hertz_mindlin" the stiffness grows with the overlap, and t_c is that of
+// the stiffness at the largest overlap a run accepts, xi = safety.max_overlap x r
+// (docs/CONTACT_LAWS.md): pi sqrt(m_eff / S_n), S_n = 2 E* sqrt(R* xi), R* = r / 2.
 inline double contact_time(const Config& c, double r) {
   const double m_eff = 0.5 * c.packing.density * std::numbers::pi * r * r;
+  if (c.contact.law == "linear_scaled")
+    return std::numbers::pi * std::sqrt(m_eff / (c.contact.normal_stiffness * r / c.packing.mean_radius));
   if (c.contact.law != "hertz_mindlin") return std::numbers::pi * std::sqrt(m_eff / c.contact.normal_stiffness);
   const double sn = 2.0 * effective_young_modulus(c) * r * std::sqrt(0.5 * c.safety.max_overlap);
   return std::numbers::pi * std::sqrt(m_eff / sn);

@@ -118,6 +118,8 @@ Model make_model(const Config& c, double smallest_radius) {
     const double young = young_modulus_of(c), nu = c.contact.poisson_ratio;
     m.young_eff = hertz_effective_young(young, nu);
     m.shear_eff = hertz_effective_shear(young, nu);
+  } else if (c.contact.law == "linear_scaled") {
+    m.law = ContactLawKind::LinearScaled;
   }
   m.kn = c.contact.normal_stiffness;
   m.kt = c.contact.tangential_stiffness;

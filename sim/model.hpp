@@ -5,15 +5,17 @@
 
 namespace gs {
 
-// The contact law of a run (contact.law): sim/contact_law.hpp or sim/hertz_mindlin.hpp.
-enum class ContactLawKind { Linear, HertzMindlin };
+// The contact law of a run (contact.law): sim/contact_law.hpp (linear, and linear_scaled: its
+// stiffnesses times stiffness_scale(R*)) or sim/hertz_mindlin.hpp.
+enum class ContactLawKind { Linear, LinearScaled, HertzMindlin };
 
 struct Model {
   ContactLawKind law = ContactLawKind::Linear;
   double kn = 0;             // normal stiffness k_n [N/m per m] (Table I)
   double kt = 0;             // tangential stiffness k_s [N/m per m] (Table I)
-  // Dashpots of a contact with effective mass m_eff [kg/m]:
-  //   gamma_n = gamma_n0 + 2 zeta sqrt(k_n m_eff),  gamma_t = gamma_t0 + tfrac 2 zeta sqrt(k_n m_eff)
+  // Dashpots of a contact with effective mass m_eff [kg/m] and normal stiffness k (k_n, or
+  // for linear_scaled k_n stiffness_scale(R*)):
+  //   gamma_n = gamma_n0 + 2 zeta sqrt(k m_eff),  gamma_t = gamma_t0 + tfrac 2 zeta sqrt(k m_eff)
   // so that mode "coefficient" sets gamma_*0 and mode "restitution" sets zeta (one restitution
   // coefficient for every pair of a polydisperse packing).
   double gamma_n0 = 0, gamma_t0 = 0;  // [kg/(m s)]
@@ -50,5 +52,11 @@ double hertz_restitution_for_damping(double eta);
 double hertz_duration_factor();
 
 Model make_model(const Config& c, double smallest_radius);
+
+// The factor on k_n and k_s of a contact of effective radius r_eff [m]: size_scale (material.hpp)
+// for linear_scaled, 1 for the other laws.
+inline double stiffness_scale(const Model& m, double r_eff) {
+  return m.law == ContactLawKind::LinearScaled ? size_scale(r_eff, m.mean_radius) : 1.0;
+}
 
 }  // namespace gs

@@ -127,15 +127,18 @@ void build_neighbors(System& s) {
     }
   }
 
-  // Dashpots: gamma = gamma0 + 2 zeta sqrt(k_n m_eff), m_eff = m_i m_j / (m_i + m_j); the
-  // list keeps the mass-dependent part (pair_gamma_n / pair_gamma_t add the constants).
+  // Dashpots: gamma = gamma0 + 2 zeta sqrt(k m_eff), m_eff = m_i m_j / (m_i + m_j), k the
+  // pair's normal stiffness (k_n; linear_scaled: k_n 2 R* / Rav); the list keeps the
+  // mass-dependent part (pair_gamma_n / pair_gamma_t add the constants).
   const Model& md = s.model;
   next.crit.resize(m);
   next.rsum.resize(m);
   for (std::size_t p = 0; p < m; ++p) {
     const double mi = gr.mass[next.i[p]], mj = gr.mass[next.j[p]];
-    next.crit[p] = 2.0 * md.zeta * std::sqrt(md.kn * mi * mj / (mi + mj));
-    next.rsum[p] = gr.radius[next.i[p]] + gr.radius[next.j[p]];
+    const double ri = gr.radius[next.i[p]], rj = gr.radius[next.j[p]];
+    const double k = md.kn * stiffness_scale(md, ri * rj / (ri + rj));  // the linear law: k_n x 1, exactly
+    next.crit[p] = 2.0 * md.zeta * std::sqrt(k * mi * mj / (mi + mj));
+    next.rsum[p] = ri + rj;
   }
 
   s.pairs = std::move(next);

@@ -33,7 +33,9 @@ struct Config {
     bool operator==(const Packing&) const = default;
   } packing;
   struct Contact {
-    std::string law = "linear";       // "linear" spring-dashpot (Table I) or "hertz_mindlin"
+    // "linear" spring-dashpot (Table I), "linear_scaled" (the same with k_n, k_s scaled by the
+    // pair's effective radius, equal to Table I's for two grains of radius Rav) or "hertz_mindlin"
+    std::string law = "linear";
     double normal_stiffness = 191.30e9;      // k_n [N/m per m of thickness] (Table I)
     double tangential_stiffness = 183.32e9;  // k_s [N/m per m of thickness] (Table I)
     double friction = 0.3;            // micro friction mu during cycling (Table I: 0.1, 0.3, 0.5)

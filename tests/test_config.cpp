@@ -138,7 +138,7 @@ TEST(Config, RangesFollowTheBrief) {
   EXPECT_EQ(range_of("contact.poisson_ratio"), "[-1, 0.5)");
   EXPECT_EQ(range_of("time.step_fraction"), "(0, 0.1]");
   EXPECT_EQ(range_of("damping.mode"), "one of \"restitution\", \"coefficient\"");
-  EXPECT_TRUE(range_of("contact.law").starts_with("one of \"linear\", \"hertz_mindlin\"")) << range_of("contact.law");
+  EXPECT_TRUE(range_of("contact.law").starts_with("one of \"linear\", \"linear_scaled\", \"hertz_mindlin\"")) << range_of("contact.law");
   EXPECT_TRUE(range_of("packing.grains").starts_with("[1, 10000000]"));
   EXPECT_TRUE(range_of("loading.min_cycles").find("loading.max_cycles") != std::string::npos);
 }
