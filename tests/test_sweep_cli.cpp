@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -372,35 +373,56 @@ TEST(SweepCli, AnMpiWorkerKilledMidRunStopsTheSweepAndARerunFinishesItBitIdentic
 #endif
 
 TEST(SweepCli, CommittedTablesAreTheirDesignsAndNothingIsLeftToDo) {
-  // docs/data holds the tables of examples/paper-sweep.toml, examples/hertz-sweep.toml and
-  // examples/sensitivity/*.toml, made by earlier binaries of other parameter tables: every point
-  // is in its table.
+  // docs/data holds the tables of examples/paper-sweep.toml, examples/hertz-sweep.toml,
+  // examples/scaled-sweep.toml and examples/sensitivity/*.toml, made by earlier binaries of
+  // other parameter tables: every point is in its table, but for the runs that fail, which have
+  // no row. Those are named here: under linear_scaled, two packings at delta = 0.7 have a small
+  // grain pressed to an overlap of its radius at the first peak (safety.max_overlap;
+  // docs/CONTACT_LAWS.md), and the sensitivity sweep repeats one of them.
+  struct Committed {
+    fs::path design, table;
+    std::set<std::string> failing;
+  };
   const fs::path src = GS_SOURCE_DIR;
   const fs::path d = scratch("committed");
-  std::vector<std::pair<fs::path, fs::path>> designs = {{src / "examples" / "paper-sweep.toml", src / "docs" / "data" / "paper-sweep.csv"},
-                                                        {src / "examples" / "hertz-sweep.toml", src / "docs" / "data" / "hertz-sweep.csv"}};
+  const fs::path data = src / "docs" / "data";
+  std::vector<Committed> designs = {
+      {src / "examples" / "paper-sweep.toml", data / "paper-sweep.csv", {}},
+      {src / "examples" / "hertz-sweep.toml", data / "hertz-sweep.csv", {}},
+      {src / "examples" / "scaled-sweep.toml", data / "scaled-sweep.csv",
+       {"delta0.7_mu0.3_lawlinear-scaled_seed02", "delta0.7_mu0.3_lawlinear-scaled_seed07"}},
+      {src / "examples" / "sensitivity" / "scaled.toml", data / "sensitivity" / "scaled.csv",
+       {"delta0.7_mu0.3_lawlinear-scaled_seed2"}}};
   for (const char* s : {"hertz", "literal", "rate", "restitution", "size", "strain"})
     designs.push_back({src / "examples" / "sensitivity" / (std::string(s) + ".toml"),
-                       src / "docs" / "data" / "sensitivity" / (std::string(s) + ".csv")});
+                       data / "sensitivity" / (std::string(s) + ".csv"), {}});
   bool all_recorded = true;
-  for (const auto& [design, table] : designs) {
+  for (const auto& [design, table, failing] : designs) {
     const Result list = sweep(design.string() + " --list");
     ASSERT_EQ(list.code, 0) << list.output;
     const Result status = sweep(design.string() + " --out " + (d / "s").string() + " --results " + table.string() + " --status");
     EXPECT_EQ(status.code, 0) << design << ": " << status.output;
     std::size_t recorded = 0;
-    for (auto at = status.output.find("finished (table)"); at != std::string::npos; at = status.output.find("finished (table)", at + 1))
-      ++recorded;
-    EXPECT_EQ(std::to_string(recorded) + "\n", list.output) << design << ": " << status.output;
-    all_recorded = all_recorded && status.code == 0 && std::to_string(recorded) + "\n" == list.output;
+    std::set<std::string> absent;
+    std::istringstream lines(status.output);
+    for (std::string line; std::getline(lines, line);) {
+      std::istringstream words(line);
+      std::string index, name, state;
+      words >> index >> name >> state;
+      if (line.find("finished (table)") != std::string::npos) ++recorded;
+      else absent.insert(name);
+    }
+    EXPECT_EQ(absent, failing) << design << ": " << status.output;
+    EXPECT_EQ(std::to_string(recorded + failing.size()) + "\n", list.output) << design << ": " << status.output;
+    all_recorded = all_recorded && status.code == 0 && absent == failing;
   }
   EXPECT_FALSE(fs::exists(d / "s"));
   // The command of docs/REPRODUCTION.md: nothing to run, nothing written. Only when --status
   // found every point, since otherwise it would start the paper's design (hours).
   ASSERT_TRUE(all_recorded);
-  const Result go_on = sweep(designs[0].first.string() + " --out " + (d / "s").string() + " --results " + designs[0].second.string());
+  const Result go_on = sweep(designs[0].design.string() + " --out " + (d / "s").string() + " --results " + designs[0].table.string());
   EXPECT_EQ(go_on.code, 0) << go_on.output;
-  EXPECT_NE(go_on.output.find("all 270 points are in " + designs[0].second.string() + ": nothing left to do"), std::string::npos)
+  EXPECT_NE(go_on.output.find("all 270 points are in " + designs[0].table.string() + ": nothing left to do"), std::string::npos)
       << go_on.output;
   EXPECT_FALSE(fs::exists(d / "s"));
   fs::remove_all(d);
