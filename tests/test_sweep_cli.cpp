@@ -374,9 +374,9 @@ TEST(SweepCli, AnMpiWorkerKilledMidRunStopsTheSweepAndARerunFinishesItBitIdentic
 
 TEST(SweepCli, CommittedTablesAreTheirDesignsAndNothingIsLeftToDo) {
   // docs/data holds the tables of examples/paper-sweep.toml, examples/hertz-sweep.toml,
-  // examples/scaled-sweep.toml and examples/sensitivity/*.toml, made by earlier binaries of
-  // other parameter tables: every point is in its table, but for the runs that fail, which have
-  // no row. Those are named here: under linear_scaled, two packings at delta = 0.7 have a small
+  // examples/scaled-sweep.toml, examples/timestep-laws.toml and examples/sensitivity/*.toml,
+  // made by earlier binaries of other parameter tables: every point is in its table, but for
+  // the runs that fail, which have no row. Those are named here: under linear_scaled, two packings at delta = 0.7 have a small
   // grain pressed to an overlap of its radius at the first peak (safety.max_overlap;
   // docs/CONTACT_LAWS.md), and the sensitivity sweep repeats one of them.
   struct Committed {
@@ -392,7 +392,8 @@ TEST(SweepCli, CommittedTablesAreTheirDesignsAndNothingIsLeftToDo) {
       {src / "examples" / "scaled-sweep.toml", data / "scaled-sweep.csv",
        {"delta0.7_mu0.3_lawlinear-scaled_seed02", "delta0.7_mu0.3_lawlinear-scaled_seed07"}},
       {src / "examples" / "sensitivity" / "scaled.toml", data / "sensitivity" / "scaled.csv",
-       {"delta0.7_mu0.3_lawlinear-scaled_seed2"}}};
+       {"delta0.7_mu0.3_lawlinear-scaled_seed2"}},
+      {src / "examples" / "timestep-laws.toml", data / "timestep-laws.csv", {}}};
   for (const char* s : {"hertz", "literal", "rate", "restitution", "size", "strain"})
     designs.push_back({src / "examples" / "sensitivity" / (std::string(s) + ".toml"),
                        data / "sensitivity" / (std::string(s) + ".csv"), {}});
