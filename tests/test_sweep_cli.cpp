@@ -376,9 +376,10 @@ TEST(SweepCli, CommittedTablesAreTheirDesignsAndNothingIsLeftToDo) {
   // docs/data holds the tables of examples/paper-sweep.toml, examples/hertz-sweep.toml,
   // examples/scaled-sweep.toml, examples/timestep-laws.toml and examples/sensitivity/*.toml,
   // made by earlier binaries of other parameter tables: every point is in its table, but for
-  // the runs that fail, which have no row. Those are named here: under linear_scaled, two packings at delta = 0.7 have a small
-  // grain pressed to an overlap of its radius at the first peak (safety.max_overlap;
-  // docs/CONTACT_LAWS.md), and the sensitivity sweep repeats one of them.
+  // the runs that fail, which have no row. Those are named here: under linear_scaled, packings
+  // at delta = 0.7 with a small grain pressed to an overlap of its radius at the first peak
+  // (safety.max_overlap; docs/CONTACT_LAWS.md), two at mu = 0.3 and three at 0.5; the
+  // sensitivity sweep repeats one of them.
   struct Committed {
     fs::path design, table;
     std::set<std::string> failing;
@@ -390,7 +391,9 @@ TEST(SweepCli, CommittedTablesAreTheirDesignsAndNothingIsLeftToDo) {
       {src / "examples" / "paper-sweep.toml", data / "paper-sweep.csv", {}},
       {src / "examples" / "hertz-sweep.toml", data / "hertz-sweep.csv", {}},
       {src / "examples" / "scaled-sweep.toml", data / "scaled-sweep.csv",
-       {"delta0.7_mu0.3_lawlinear-scaled_seed02", "delta0.7_mu0.3_lawlinear-scaled_seed07"}},
+       {"delta0.7_mu0.3_lawlinear-scaled_seed02", "delta0.7_mu0.3_lawlinear-scaled_seed07",
+        "delta0.7_mu0.5_lawlinear-scaled_seed02", "delta0.7_mu0.5_lawlinear-scaled_seed05",
+        "delta0.7_mu0.5_lawlinear-scaled_seed07"}},
       {src / "examples" / "sensitivity" / "scaled.toml", data / "sensitivity" / "scaled.csv",
        {"delta0.7_mu0.3_lawlinear-scaled_seed2"}},
       {src / "examples" / "timestep-laws.toml", data / "timestep-laws.csv", {}}};
